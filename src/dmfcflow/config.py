@@ -1,0 +1,41 @@
+"""Checks of the workflow configuration that JSON Schema cannot express.
+
+The schema (``workflow/schemas/config.schema.yaml``) fixes types and defaults; this
+module checks relations between values and names the offending key.
+"""
+
+from __future__ import annotations
+
+FACTORS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+
+
+class ConfigError(ValueError):
+    """A configuration value that cannot work; the message names the key."""
+
+
+def check_config(config: dict) -> None:
+    """Raise ``ConfigError`` listing every semantic problem of ``config``."""
+    problems: list[str] = []
+    for name in FACTORS:
+        low, high = config.get("bounds", {}).get(name, (0.0, 1.0))
+        if not low < high:
+            problems.append(f"bounds.{name}: lower bound {low} must be below upper {high}")
+        elif low <= 0:
+            problems.append(f"bounds.{name}: bounds must be positive, got lower bound {low}")
+    for scen, spec in config.get("scenarios", {}).items():
+        key = f"scenarios.{scen}"
+        if spec["V_set_V"] <= 0:
+            problems.append(f"{key}.V_set_V: must be > 0 V, got {spec['V_set_V']}")
+        if spec["j_min_A_cm2"] <= 0:
+            problems.append(f"{key}.j_min_A_cm2: must be > 0 A/cm2, got {spec['j_min_A_cm2']}")
+        if not spec["j_min_A_cm2"] < spec["j_max_A_cm2"]:
+            problems.append(
+                f"{key}: j_min_A_cm2 ({spec['j_min_A_cm2']}) must be below "
+                f"j_max_A_cm2 ({spec['j_max_A_cm2']})"
+            )
+        if not 0 < spec["band_pct"] < 100:
+            problems.append(f"{key}.band_pct: must lie in (0, 100) percent, got {spec['band_pct']}")
+    if not config.get("scenarios"):
+        problems.append("scenarios: at least one scenario is needed")
+    if problems:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))

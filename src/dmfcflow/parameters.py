@@ -1,0 +1,146 @@
+"""Parameter sets of the semi-empirical model, stored as data (PyBaMM style).
+
+A parameter set is a YAML file with a ``name``, a ``citation`` and one entry per
+parameter (``value``, ``unit``, ``description``, ``citation``). The shipped sets live in
+``dmfcflow/parameter_sets/``; a user's own set is any file of the same shape, or the
+``coefficients.csv`` written by the fit stage.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+K_NAMES: tuple[str, ...] = tuple(f"k{i}" for i in range(1, 25))
+PARAMETER_NAMES: tuple[str, ...] = ("V_th_V", *K_NAMES)
+SUBMODELS: dict[str, tuple[str, ...]] = {
+    "open_circuit": ("V_th_V", "k1", "k2", "k3", "k4"),
+    "resistance": ("k5", "k6", "k7"),
+    "closed_circuit": tuple(f"k{i}" for i in range(8, 25)),
+}
+
+
+@dataclass(frozen=True)
+class ModelParameters:
+    """V_th (V) and k1..k24 of the semi-empirical model (paper eq. 1).
+
+    ``k`` is a float array of length 24 (``k[0]`` is k1). ``units`` and
+    ``descriptions`` map parameter names to text; ``citation`` says where the values
+    come from.
+    """
+
+    k: np.ndarray
+    V_th_V: float = 1.21
+    name: str = "unnamed"
+    citation: str = ""
+    units: dict = field(default_factory=dict, compare=False)
+    descriptions: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self):
+        k = np.asarray(self.k, dtype=float).reshape(-1)
+        if k.shape != (24,):
+            raise ValueError(f"ModelParameters needs 24 coefficients k1..k24, got {k.size}")
+        if not np.all(np.isfinite(k)) or not np.isfinite(self.V_th_V):
+            raise ValueError(f"parameter set {self.name!r} has non-finite values")
+        k.setflags(write=False)
+        object.__setattr__(self, "k", k)
+
+    def __getitem__(self, key: str) -> float:
+        if key == "V_th_V":
+            return float(self.V_th_V)
+        if key in K_NAMES:
+            return float(self.k[int(key[1:]) - 1])
+        raise KeyError(f"unknown model parameter {key!r}; expected V_th_V or k1..k24")
+
+    def as_dict(self) -> dict[str, float]:
+        """Plain ``{name: value}`` for every parameter, V_th first."""
+        return {name: self[name] for name in PARAMETER_NAMES}
+
+    def replace(self, name: str | None = None, **values: float) -> ModelParameters:
+        """A copy with some values changed, e.g. ``p.replace(k5=7.0)``."""
+        k = self.k.copy()
+        V_th = self.V_th_V
+        for key, value in values.items():
+            if key == "V_th_V":
+                V_th = float(value)
+            elif key in K_NAMES:
+                k[int(key[1:]) - 1] = float(value)
+            else:
+                raise KeyError(f"unknown model parameter {key!r}")
+        return ModelParameters(
+            k, V_th, name or self.name, self.citation, self.units, self.descriptions
+        )
+
+    @classmethod
+    def from_mapping(cls, values: dict, name: str = "unnamed", citation: str = ""):
+        """From ``{name: value}`` with every one of V_th_V (optional, 1.21 V) and k1..k24."""
+        missing = [n for n in K_NAMES if n not in values]
+        if missing:
+            raise KeyError(f"parameter set {name!r} lacks {', '.join(missing)}")
+        k = [float(values[n]) for n in K_NAMES]
+        return cls(k, float(values.get("V_th_V", 1.21)), name, citation)
+
+
+def _from_document(doc: dict, source: str) -> ModelParameters:
+    try:
+        entries = doc["parameters"]
+    except (TypeError, KeyError):
+        raise ValueError(f"{source}: a parameter set needs a 'parameters' mapping") from None
+    values, units, descriptions = {}, {}, {}
+    for pname, entry in entries.items():
+        if pname not in PARAMETER_NAMES:
+            raise ValueError(f"{source}: unknown parameter {pname!r}")
+        if isinstance(entry, dict):
+            if "value" not in entry:
+                raise ValueError(f"{source}: parameter {pname!r} has no 'value'")
+            values[pname] = entry["value"]
+            units[pname] = str(entry.get("unit", ""))
+            descriptions[pname] = str(entry.get("description", ""))
+        else:
+            values[pname] = entry
+    p = ModelParameters.from_mapping(
+        values, str(doc.get("name", source)), str(doc.get("citation", "")).strip()
+    )
+    return ModelParameters(p.k, p.V_th_V, p.name, p.citation, units, descriptions)
+
+
+def shipped_parameter_sets() -> list[str]:
+    """Names of the parameter sets shipped with the package."""
+    folder = resources.files("dmfcflow") / "parameter_sets"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def load_parameter_set(name_or_path: str | Path) -> ModelParameters:
+    """A shipped set by name (``"yang_printed"``) or a YAML/CSV file by path.
+
+    CSV files need columns ``name`` and ``value`` (the fit stage's ``coefficients.csv``).
+    """
+    path = Path(name_or_path)
+    if path.suffix.lower() == ".csv":
+        import pandas as pd
+
+        table = pd.read_csv(path)
+        for col in ("name", "value"):
+            if col not in table.columns:
+                raise ValueError(f"{path}: coefficient table needs a column {col!r}")
+        return ModelParameters.from_mapping(
+            dict(zip(table["name"], table["value"])), name=path.stem, citation=str(path)
+        )
+    if path.suffix.lower() in (".yaml", ".yml") and path.exists():
+        return _from_document(yaml.safe_load(path.read_text()), str(path))
+    shipped = resources.files("dmfcflow") / "parameter_sets" / f"{name_or_path}.yaml"
+    if not shipped.is_file():
+        raise FileNotFoundError(
+            f"no parameter set {str(name_or_path)!r}: not a file, and not one of the "
+            f"shipped sets {shipped_parameter_sets()}"
+        )
+    return _from_document(yaml.safe_load(shipped.read_text()), str(name_or_path))
+
+
+def published_parameters() -> ModelParameters:
+    """The coefficient set printed in the paper (Sec. 2.2)."""
+    return load_parameter_set("yang_printed")

@@ -1,0 +1,38 @@
+# Helpers shared by every rule file: configuration checks, paths, targets.
+from pathlib import Path
+
+from dmfcflow.config import check_config
+
+check_config(config)
+
+RAW_DIR = Path(config["raw_dir"])
+RAW_TABLES = ["runs", "polarization", "hfr", "steps", "step_response"]
+SCENARIOS = list(config["scenarios"])
+ALGORITHMS = list(config["optimisation"]["algorithms"])
+
+# Marker written by the validation rule; every rule that reads raw data depends on it,
+# so nothing downstream runs on invalid data.
+VALIDATED = "results/validated/raw_data.json"
+# The coefficient table every downstream stage uses (fitted or published, per config).
+ACTIVE_COEFFICIENTS = "results/model/coefficients.csv"
+
+# Each rule file registers its final outputs here; `rule all` asks for all of them.
+STAGE_TARGETS = {}
+
+
+wildcard_constraints:
+    scenario="|".join(SCENARIOS) if SCENARIOS else "no_scenario",
+    algorithm="|".join(ALGORITHMS),
+
+
+def raw_file(name, ext="csv"):
+    """Path of a raw-data file in the configured raw_dir."""
+    return str(RAW_DIR / f"{name}.{ext}")
+
+
+def raw_files():
+    return [raw_file(t) for t in RAW_TABLES] + [raw_file("cell", "yaml")]
+
+
+def all_targets(wildcards):
+    return sorted({t for targets in STAGE_TARGETS.values() for t in targets})

@@ -1,0 +1,254 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: dmfcflow configuration
+description: >-
+  Configuration of the dmfcflow workflow (config/config.yaml). Every key has a
+  description and a default; `snakemake` fills in the defaults of missing keys.
+type: object
+additionalProperties: false
+definitions:
+  range:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+  operating_point:
+    type: object
+    additionalProperties: false
+    required: [T_K, C_M_mol_L, F_M_ccm, F_A_sccm]
+    properties:
+      T_K: {type: number, description: cell temperature (K)}
+      C_M_mol_L: {type: number, description: methanol feed concentration (mol/L)}
+      F_M_ccm: {type: number, description: methanol solution feed (cm3/min)}
+      F_A_sccm: {type: number, description: air flow (sccm)}
+properties:
+  raw_dir:
+    type: string
+    description: Folder with the raw test runs (runs.csv, polarization.csv, hfr.csv, steps.csv, step_response.csv, cell.yaml).
+    default: data/raw
+
+  bounds:
+    type: object
+    description: Decision bounds [low, high] of the operating point for every optimiser and search.
+    additionalProperties: false
+    default: {}
+    properties:
+      T_K:
+        $ref: "#/definitions/range"
+        description: Cell temperature bounds (K).
+        default: [298.0, 343.0]
+      C_M_mol_L:
+        $ref: "#/definitions/range"
+        description: Methanol feed concentration bounds (mol/L).
+        default: [0.25, 2.0]
+      F_M_ccm:
+        $ref: "#/definitions/range"
+        description: Methanol solution feed bounds (cm3/min).
+        default: [3.5, 5.5]
+      F_A_sccm:
+        $ref: "#/definitions/range"
+        description: >-
+          Air flow bounds (sccm). The paper's Table 1 prints 186 as the upper bound but no
+          run or optimum exceeds 140.8; the default is the design range.
+        default: [81.2, 140.8]
+
+  model:
+    type: object
+    description: Semi-empirical model settings.
+    additionalProperties: false
+    default: {}
+    properties:
+      coefficients:
+        type: string
+        enum: [fitted, published]
+        description: Coefficient set used by every stage downstream of the fit.
+        default: fitted
+      published_set:
+        type: string
+        description: The "published" parameter set, a shipped name or a YAML file path.
+        default: yang_printed
+      V_th_V:
+        type: number
+        exclusiveMinimum: 0
+        description: Reversible no-loss voltage (V), held fixed in the fit.
+        default: 1.21
+
+  audit:
+    type: object
+    description: Audit of the printed coefficient set.
+    additionalProperties: false
+    default: {}
+    properties:
+      j_A_cm2:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        description: Current densities (A/cm2) at which the reachable voltage range is reported.
+        default: [0.02, 0.04, 0.06]
+      grid_points:
+        type: integer
+        minimum: 3
+        maximum: 101
+        description: Grid points per decision variable in the reachability search (before local polishing).
+        default: 21
+
+  degradation:
+    type: object
+    description: Degradation compensation.
+    default: {}
+    properties:
+      reference_time_h:
+        type: number
+        minimum: 0
+        description: Operating hours every run is compensated to (h).
+        default: 0.0
+      j_A_cm2:
+        type: array
+        items: {type: number, minimum: 0}
+        minItems: 1
+        description: Current densities (A/cm2) at which degradation runs are read off their curves.
+        default: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
+
+  fit:
+    type: object
+    description: Staged regression of the semi-empirical model.
+    default: {}
+    properties:
+      n_starts:
+        type: integer
+        minimum: 0
+        description: Random starts of the closed-circuit nonlinear least squares (the printed set is always one more).
+        default: 8
+      cv_folds:
+        type: integer
+        minimum: 2
+        description: Folds of leave-runs-out cross-validation.
+        default: 5
+      seed:
+        type: integer
+        description: Seed of the random starts and the fold assignment.
+        default: 20190101
+
+  sensitivity:
+    type: object
+    description: Main-effects sensitivity study.
+    default: {}
+    properties:
+      j_ref_A_cm2:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        description: Reference current densities (A/cm2).
+        default: [0.02, 0.04, 0.06]
+      level_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        description: Relative tolerance for snapping a factor value to its design level.
+        default: 0.01
+      missing_response:
+        type: string
+        enum: [drop, error]
+        description: Treatment of a run whose curve does not reach a reference current density.
+        default: drop
+
+  optimisation:
+    type: object
+    description: Regular and adaptive strategy optimisation (pymoo).
+    default: {}
+    properties:
+      seed:
+        type: integer
+        description: Seed of every optimiser run.
+        default: 1
+      algorithms:
+        type: array
+        items: {type: string, enum: [GA, PSO]}
+        minItems: 1
+        uniqueItems: true
+        description: Algorithms run for every scenario and strategy.
+        default: [GA, PSO]
+      j_grid_points:
+        type: integer
+        minimum: 11
+        description: Points of the dense current-density grid over [j_min, j_max].
+        default: 81
+      pop_size:
+        type: integer
+        minimum: 4
+        description: Population (swarm) size.
+        default: 60
+      n_gen:
+        type: integer
+        minimum: 1
+        description: Generations (iterations) per optimiser run.
+        default: 120
+      w1:
+        type: number
+        minimum: 0
+        description: Weight of the voltage drop within a section (1/V), paper eq. 2.
+        default: 1.0
+      w2:
+        type: number
+        minimum: 0
+        description: Weight of the inverse section width (cm2/A), paper eq. 2.
+        default: 0.001
+      reference_grid_points:
+        type: integer
+        minimum: 3
+        description: Candidate operating points per axis of the deterministic reference search.
+        default: 11
+
+  scenarios:
+    type: object
+    description: Requirement scenarios; each holds V_set within +-band_pct % over [j_min, j_max].
+    default: {}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [V_set_V, j_min_A_cm2, j_max_A_cm2, band_pct]
+      properties:
+        V_set_V: {type: number, description: Voltage set point (V).}
+        j_min_A_cm2: {type: number, description: Lowest load current density (A/cm2).}
+        j_max_A_cm2: {type: number, description: Highest load current density (A/cm2).}
+        band_pct: {type: number, description: Permitted deviation from V_set (percent).}
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+
+  reference_cases:
+    type: object
+    description: Unoptimised operating points drawn beside the strategies (the paper's Table 2).
+    default: {}
+    additionalProperties:
+      $ref: "#/definitions/operating_point"
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+
+  efficiency:
+    type: object
+    description: Energy conversion efficiency analysis.
+    default: {}
+    properties:
+      LHV_kJ_mol:
+        type: number
+        exclusiveMinimum: 0
+        description: Lower heating value of liquid methanol (kJ/mol).
+        default: 638.0
+
+  bench:
+    type: object
+    description: Virtual test bench (target `snakemake bench`).
+    default: {}
+    properties:
+      seed:
+        type: integer
+        description: Seed of the generated campaign.
+        default: 20190101
+
+  reports:
+    type: object
+    description: Papermill-executed report notebooks.
+    default: {}
+    properties:
+      kernel:
+        type: string
+        description: Jupyter kernel name papermill runs the notebooks with.
+        default: python3
