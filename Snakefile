@@ -14,9 +14,15 @@ validate(config, schema="workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 
 
+wildcard_constraints:
+    scenario="|".join(SCENARIOS),
+    algorithm="|".join(ALGORITHMS),
+
+
 rule all:
+    default_target: True
     input:
         all_targets,
-    default_target: True
 
 
+include: "workflow/rules/audit.smk"

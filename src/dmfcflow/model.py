@@ -30,11 +30,7 @@ def open_circuit_voltage(T_K, C_M_mol_L, F_A_sccm, p: ModelParameters):
     """Open-circuit sub-model (k1-k4), V."""
     k = p.k
     T = np.asarray(T_K, dtype=float)
-    return (
-        p.V_th_V
-        + k[3]
-        + T * (k[0] + k[1] * np.log(C_M_mol_L) + k[2] * np.log(F_A_sccm))
-    )
+    return p.V_th_V + k[3] + T * (k[0] + k[1] * np.log(C_M_mol_L) + k[2] * np.log(F_A_sccm))
 
 
 def area_specific_resistance(T_K, p: ModelParameters):

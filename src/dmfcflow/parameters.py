@@ -24,13 +24,13 @@ SUBMODELS: dict[str, tuple[str, ...]] = {
 }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ModelParameters:
     """V_th (V) and k1..k24 of the semi-empirical model (paper eq. 1).
 
     ``k`` is a float array of length 24 (``k[0]`` is k1). ``units`` and
     ``descriptions`` map parameter names to text; ``citation`` says where the values
-    come from.
+    come from; ``printed`` keeps published values as the digits were printed.
     """
 
     k: np.ndarray
@@ -39,6 +39,7 @@ class ModelParameters:
     citation: str = ""
     units: dict = field(default_factory=dict, compare=False)
     descriptions: dict = field(default_factory=dict, compare=False)
+    printed: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
         k = np.asarray(self.k, dtype=float).reshape(-1)
@@ -48,6 +49,14 @@ class ModelParameters:
             raise ValueError(f"parameter set {self.name!r} has non-finite values")
         k.setflags(write=False)
         object.__setattr__(self, "k", k)
+
+    def __eq__(self, other) -> bool:
+        """Equal values (V_th and k1..k24); names, units and citations do not count."""
+        if not isinstance(other, ModelParameters):
+            return NotImplemented
+        return self.V_th_V == other.V_th_V and bool(np.array_equal(self.k, other.k))
+
+    __hash__ = object.__hash__
 
     def __getitem__(self, key: str) -> float:
         if key == "V_th_V":
@@ -71,8 +80,9 @@ class ModelParameters:
                 k[int(key[1:]) - 1] = float(value)
             else:
                 raise KeyError(f"unknown model parameter {key!r}")
+        printed = {n: v for n, v in self.printed.items() if n not in values}
         return ModelParameters(
-            k, V_th, name or self.name, self.citation, self.units, self.descriptions
+            k, V_th, name or self.name, self.citation, self.units, self.descriptions, printed
         )
 
     @classmethod
@@ -90,7 +100,7 @@ def _from_document(doc: dict, source: str) -> ModelParameters:
         entries = doc["parameters"]
     except (TypeError, KeyError):
         raise ValueError(f"{source}: a parameter set needs a 'parameters' mapping") from None
-    values, units, descriptions = {}, {}, {}
+    values, units, descriptions, printed = {}, {}, {}, {}
     for pname, entry in entries.items():
         if pname not in PARAMETER_NAMES:
             raise ValueError(f"{source}: unknown parameter {pname!r}")
@@ -100,12 +110,14 @@ def _from_document(doc: dict, source: str) -> ModelParameters:
             values[pname] = entry["value"]
             units[pname] = str(entry.get("unit", ""))
             descriptions[pname] = str(entry.get("description", ""))
+            if "printed" in entry:
+                printed[pname] = str(entry["printed"])
         else:
             values[pname] = entry
     p = ModelParameters.from_mapping(
         values, str(doc.get("name", source)), str(doc.get("citation", "")).strip()
     )
-    return ModelParameters(p.k, p.V_th_V, p.name, p.citation, units, descriptions)
+    return ModelParameters(p.k, p.V_th_V, p.name, p.citation, units, descriptions, printed)
 
 
 def shipped_parameter_sets() -> list[str]:

@@ -1,4 +1,4 @@
-# Helpers shared by every rule file: configuration checks, paths, targets.
+# Helpers shared by all stage files (configuration checks, paths, targets).
 from pathlib import Path
 
 from dmfcflow.config import check_config
@@ -18,11 +18,6 @@ ACTIVE_COEFFICIENTS = "results/model/coefficients.csv"
 
 # Each rule file registers its final outputs here; `rule all` asks for all of them.
 STAGE_TARGETS = {}
-
-
-wildcard_constraints:
-    scenario="|".join(SCENARIOS) if SCENARIOS else "no_scenario",
-    algorithm="|".join(ALGORITHMS),
 
 
 def raw_file(name, ext="csv"):

@@ -1,0 +1,28 @@
+# Stage 1: audit of the paper's printed coefficient set.
+
+
+rule audit_printed_coefficients:
+    output:
+        paper_points="results/audit/paper_points.csv",
+        reachability="results/audit/reachability.json",
+        rounding="results/audit/rounding_sensitivity.csv",
+        figure=report(
+            "results/audit/audit.png",
+            caption="../report/audit.rst",
+            category="1 Audit",
+        ),
+    log:
+        "logs/audit/audit_printed_coefficients.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        published_set=config["model"]["published_set"],
+        bounds=config["bounds"],
+        j_A_cm2=config["audit"]["j_A_cm2"],
+        grid_points=config["audit"]["grid_points"],
+        scenarios=config["scenarios"],
+    script:
+        "../scripts/audit_printed_coefficients.py"
+
+
+STAGE_TARGETS["audit"] = rules.audit_printed_coefficients.output
