@@ -39,3 +39,41 @@ def check_config(config: dict) -> None:
         problems.append("scenarios: at least one scenario is needed")
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
+
+
+def _rows(schema: dict, prefix: str = ""):
+    for key, sub in schema.get("properties", {}).items():
+        name = f"{prefix}{key}"
+        if "properties" in sub:
+            yield name, sub, True
+            yield from _rows(sub, f"{name}.")
+        else:
+            yield name, sub, False
+        extra = sub.get("additionalProperties")
+        if isinstance(extra, dict) and "properties" in extra:
+            for sub_key, leaf in extra["properties"].items():
+                yield f"{name}.<name>.{sub_key}", leaf, False
+
+
+def schema_markdown(schema: dict) -> str:
+    """The README's configuration table, generated from the JSON schema."""
+    lines = ["| key | default | description |", "|---|---|---|"]
+    for name, sub, is_section in _rows(schema):
+        if is_section:
+            lines.append(f"| **`{name}`** | | {sub.get('description', '').strip()} |")
+            continue
+        default = sub.get("default", "")
+        default = "" if default in ({}, "") else f"`{default}`"
+        text = " ".join(str(sub.get("description", "")).split())
+        if "enum" in sub:
+            text += " One of: " + ", ".join(f"`{v}`" for v in sub["enum"]) + "."
+        lines.append(f"| `{name}` | {default} | {text} |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # python -m dmfcflow.config SCHEMA -> markdown table
+    import sys
+
+    import yaml
+
+    print(schema_markdown(yaml.safe_load(open(sys.argv[1]))))
