@@ -33,6 +33,10 @@ degradation:
   reference_time_h: 0.0
   # Current densities at which degradation runs are read off their curves (A/cm2).
   j_A_cm2: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
+  # Slope used for compensation: "auto" (one common slope unless the F-test of a
+  # j-dependent slope rejects it at level alpha), "common" or "per_j".
+  slope_model: auto
+  alpha: 0.05
 
 fit:
   # Random starts of the closed-circuit nonlinear least squares (the printed set is
@@ -41,15 +45,43 @@ fit:
   # Folds of leave-runs-out cross-validation.
   cv_folds: 5
   seed: 20190101
+  # Random starts per cross-validation fold (plus the printed set and the full fit).
+  cv_n_starts: 2
+  # Function evaluations allowed per start of the nonlinear least squares.
+  max_nfev: 400
+  # Run purposes the model is trained on, and those it is validated against.
+  train_purposes: [design, degradation]
+  validation_purposes: [validation]
+  # Check of the fitted model over the decision box: grid points per axis and the
+  # current densities (A/cm2) at which it is evaluated.
+  box_grid_points: 7
+  box_j_A_cm2: [0.02, 0.04, 0.06, 0.08, 0.1]
 
 sensitivity:
+  # Runs analysed: the uniform-design runs (purpose in runs.csv).
+  purpose: design
   # Reference current densities of the main-effects study (A/cm2).
   j_ref_A_cm2: [0.02, 0.04, 0.06]
-  # Relative tolerance for snapping a factor value to its design level.
+  # Design levels per factor (the paper's appendix table).
+  levels:
+    T_K: [298.0, 313.0, 323.0, 333.0, 343.0]
+    C_M_mol_L: [0.25, 0.5, 1.0, 1.5, 2.0]
+    F_M_ccm: [3.5, 4.0, 4.5, 5.0, 5.5]
+    F_A_sccm: [81.2, 93.6, 108.7, 125.2, 140.8]
+  # Relative tolerance for snapping a factor value to its design level
+  # (|value - level| <= tolerance * level; every snap is listed in level_snaps.csv).
   level_tolerance: 0.01
-  # What to do with a run whose curve does not reach a reference j:
-  # "drop" (exclude that run at that j and report it) or "error".
+  # What to do with a run whose curve does not reach a reference j (never extrapolated):
+  # "drop" (leave that run out at that j only), "drop_run" (leave it out at every j,
+  # so all reference j use the same runs) or "error". Left-out responses are listed in
+  # missing_responses.csv and counted per level in main_effects.csv.
   missing_response: drop
+  # Design centre of the one-factor-at-a-time model sweeps and local derivatives.
+  centre: {T_K: 323.0, C_M_mol_L: 1.0, F_M_ccm: 4.5, F_A_sccm: 108.7}
+  # Points per model sweep over the decision bounds.
+  sweep_points: 41
+  # Initial finite-difference step of the local derivatives, as a fraction of the bound range.
+  derivative_rel_step: 0.02
 
 optimisation:
   seed: 1
@@ -58,12 +90,17 @@ optimisation:
   j_grid_points: 81
   pop_size: 60
   n_gen: 120
-  # Adaptive strategy (paper eq. 2): weights of the voltage drop within a section (1/V)
-  # and of the inverse section width (cm2/A).
+  # Adaptive strategy (paper eq. 2), solved section by section from j_min: minimise
+  # w1 * (voltage drop across the section) + w2 / (section width), under the band on
+  # every grid point of the section. w1 in 1/V, w2 in A/cm2 (both terms dimensionless);
+  # w2 = 0.01 makes width dominate enough that sections are as wide as the band allows.
   w1: 1.0
-  w2: 0.001
-  # Candidate operating points per axis for the deterministic reference search.
+  w2: 0.01
+  # Candidate operating points per axis of the deterministic reference search
+  # (grid + scipy polish for the regular problem, greedy covering for the adaptive one).
   reference_grid_points: 11
+  # Certification target: regular deviation within this relative gap of the reference.
+  tolerance_rel: 0.01
 
 # Requirement scenarios: hold V_set within +-band_pct % over [j_min, j_max].
 scenarios:
@@ -77,8 +114,22 @@ reference_cases:
   case_2: {T_K: 323.0, C_M_mol_L: 0.50, F_M_ccm: 5.0, F_A_sccm: 140.8}
 
 efficiency:
-  # Lower heating value of liquid methanol (kJ/mol).
+  # Lower heating value of liquid methanol (kJ/mol): 726.1 (NIST, HHV) - 2 x 44.0 (water
+  # vaporisation) = 638 kJ/mol; voltage equivalent LHV/(6F) = 1.102 V.
   LHV_kJ_mol: 638.0
+  # Run purposes (runs.csv) whose efficiency is also measured from the cathode CO2.
+  measured_purposes: [validation]
+
+# Step experiments (steps.csv, step_response.csv): voltage change and response times.
+response:
+  # Seconds averaged before the step and at the end of the record for the two levels.
+  level_window_s: 5.0
+  # Width (s) of the centred moving average applied after the step (noise margin).
+  smooth_s: 0.5
+  # Fractions of the final change whose first crossing times are reported (percent).
+  levels_pct: [63.0, 90.0]
+  # Changes smaller than this multiple of the pre-step noise get no response times.
+  min_change_noise_ratio: 5.0
 
 bench:
   # Seed of the virtual test bench campaign (target `snakemake bench`).

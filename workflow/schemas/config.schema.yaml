@@ -23,7 +23,10 @@ definitions:
 properties:
   raw_dir:
     type: string
-    description: Folder with the raw test runs (runs.csv, polarization.csv, hfr.csv, steps.csv, step_response.csv, cell.yaml).
+    description: >-
+      Folder with the raw test runs (runs.csv, polarization.csv, hfr.csv, steps.csv,
+      step_response.csv, cell.yaml). Checked first by rule validate_raw_data (same checks
+      as `dmfcflow validate RAW_DIR`); nothing downstream runs on invalid data.
     default: data/raw
 
   bounds:
@@ -107,6 +110,19 @@ properties:
         minItems: 1
         description: Current densities (A/cm2) at which degradation runs are read off their curves.
         default: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
+      slope_model:
+        type: string
+        enum: [auto, common, per_j]
+        description: >-
+          Slope that compensates the runs: auto (one common slope unless the F-test of a
+          j-dependent slope rejects it at level alpha), common, or per_j (interpolated in j).
+        default: auto
+      alpha:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: Significance level of the test whether the degradation slope depends on j.
+        default: 0.05
 
   fit:
     type: object
@@ -127,28 +143,123 @@ properties:
         type: integer
         description: Seed of the random starts and the fold assignment.
         default: 20190101
+      cv_n_starts:
+        type: integer
+        minimum: 0
+        description: Random starts per cross-validation fold (the printed set and the full-data fit are always two more).
+        default: 2
+      max_nfev:
+        type: integer
+        minimum: 1
+        description: Function evaluations allowed per start of the closed-circuit nonlinear least squares.
+        default: 400
+      train_purposes:
+        type: array
+        items: {type: string, enum: [design, degradation, validation, reference]}
+        minItems: 1
+        uniqueItems: true
+        description: Run purposes (runs.csv) the model is trained on.
+        default: [design, degradation]
+      validation_purposes:
+        type: array
+        items: {type: string, enum: [design, degradation, validation, reference]}
+        uniqueItems: true
+        description: Run purposes held out and reported as validation (paper Fig. 8).
+        default: [validation]
+      box_grid_points:
+        type: integer
+        minimum: 2
+        maximum: 15
+        description: Grid points per decision variable of the check of the fitted model over the decision bounds.
+        default: 7
+      box_j_A_cm2:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        description: Current densities (A/cm2) of the decision-box check of the fitted model.
+        default: [0.02, 0.04, 0.06, 0.08, 0.1]
 
   sensitivity:
     type: object
-    description: Main-effects sensitivity study.
+    description: Main-effects sensitivity study (design data) and model sweeps around the design centre.
+    additionalProperties: false
     default: {}
     properties:
+      purpose:
+        type: string
+        description: Purpose (runs.csv) of the runs analysed; the uniform-design runs.
+        default: design
       j_ref_A_cm2:
         type: array
         items: {type: number, exclusiveMinimum: 0}
         minItems: 1
-        description: Reference current densities (A/cm2).
+        uniqueItems: true
+        description: Reference current densities (A/cm2) at which each run's compensated voltage is interpolated on its own curve.
         default: [0.02, 0.04, 0.06]
+      levels:
+        type: object
+        description: Design levels per factor (the paper's appendix table); run values are snapped to them.
+        additionalProperties: false
+        default: {}
+        properties:
+          T_K:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            uniqueItems: true
+            description: Temperature levels (K).
+            default: [298.0, 313.0, 323.0, 333.0, 343.0]
+          C_M_mol_L:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            uniqueItems: true
+            description: Methanol concentration levels (mol/L).
+            default: [0.25, 0.5, 1.0, 1.5, 2.0]
+          F_M_ccm:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            uniqueItems: true
+            description: Methanol solution feed levels (cm3/min).
+            default: [3.5, 4.0, 4.5, 5.0, 5.5]
+          F_A_sccm:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            uniqueItems: true
+            description: Air flow levels (sccm).
+            default: [81.2, 93.6, 108.7, 125.2, 140.8]
       level_tolerance:
         type: number
         exclusiveMinimum: 0
-        description: Relative tolerance for snapping a factor value to its design level.
+        description: >-
+          Relative tolerance for snapping a factor value to its design level
+          (|value - level| <= tolerance * level); every snap is reported in level_snaps.csv.
         default: 0.01
       missing_response:
         type: string
-        enum: [drop, error]
-        description: Treatment of a run whose curve does not reach a reference current density.
+        enum: [drop, drop_run, error]
+        description: >-
+          Treatment of a run whose curve does not reach a reference current density (never
+          extrapolated): drop = leave it out at that j only; drop_run = leave it out at every j;
+          error = stop. Left-out responses are listed in missing_responses.csv.
         default: drop
+      centre:
+        $ref: "#/definitions/operating_point"
+        description: Design centre of the one-factor-at-a-time model sweeps and local derivatives.
+        default: {T_K: 323.0, C_M_mol_L: 1.0, F_M_ccm: 4.5, F_A_sccm: 108.7}
+      sweep_points:
+        type: integer
+        minimum: 3
+        description: Points per one-factor model sweep over the decision bounds.
+        default: 41
+      derivative_rel_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        description: Initial finite-difference step of the local derivatives, as a fraction of the factor's bound range.
+        default: 0.02
 
   optimisation:
     type: object
@@ -189,13 +300,18 @@ properties:
       w2:
         type: number
         minimum: 0
-        description: Weight of the inverse section width (cm2/A), paper eq. 2.
-        default: 0.001
+        description: Weight of the inverse section width (A/cm2), paper eq. 2.
+        default: 0.01
       reference_grid_points:
         type: integer
         minimum: 3
         description: Candidate operating points per axis of the deterministic reference search.
         default: 11
+      tolerance_rel:
+        type: number
+        exclusiveMinimum: 0
+        description: Certification target, the largest relative gap of a regular GA/PSO deviation to the reference.
+        default: 0.01
 
   scenarios:
     type: object
@@ -225,13 +341,52 @@ properties:
   efficiency:
     type: object
     description: Energy conversion efficiency analysis.
+    additionalProperties: false
     default: {}
     properties:
       LHV_kJ_mol:
         type: number
         exclusiveMinimum: 0
-        description: Lower heating value of liquid methanol (kJ/mol).
+        description: >-
+          Lower heating value of liquid methanol (kJ/mol); 638 = 726.1 (NIST, HHV) - 2 x 44.0
+          (vaporisation of product water), voltage equivalent LHV/(6F) = 1.102 V.
         default: 638.0
+      measured_purposes:
+        type: array
+        items: {type: string, enum: [design, degradation, validation, reference]}
+        minItems: 1
+        uniqueItems: true
+        description: Run purposes (runs.csv) whose efficiency is also measured from the cathode-exhaust CO2 and compared with the model.
+        default: [validation]
+
+  response:
+    type: object
+    description: System response to step changes of the operating point (steps.csv, step_response.csv).
+    additionalProperties: false
+    default: {}
+    properties:
+      level_window_s:
+        type: number
+        exclusiveMinimum: 0
+        description: Seconds averaged before the step and at the end of the record to get the voltage levels.
+        default: 5.0
+      smooth_s:
+        type: number
+        minimum: 0
+        description: Width (s) of the centred moving average applied to the post-step voltage before the level crossings are found (noise margin; 0 = none).
+        default: 0.5
+      levels_pct:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 100}
+        minItems: 1
+        uniqueItems: true
+        description: Fractions (percent) of the final voltage change whose first crossing times after the step are reported (t63_s, t90_s).
+        default: [63.0, 90.0]
+      min_change_noise_ratio:
+        type: number
+        minimum: 0
+        description: A step whose voltage change is below this multiple of the pre-step noise (standard deviation) gets no response times.
+        default: 5.0
 
   bench:
     type: object

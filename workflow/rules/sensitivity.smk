@@ -1,0 +1,79 @@
+# Stage 5: main-effects sensitivity study (paper Fig. 2, SPEC 5.5).
+
+COMPENSATED = "results/preprocess/polarization_compensated.csv"
+
+
+rule sensitivity_main_effects:
+    input:
+        curves=COMPENSATED,
+    output:
+        responses="results/sensitivity/responses.csv",
+        main_effects="results/sensitivity/main_effects.csv",
+        response_table="results/sensitivity/response_table.csv",
+        anova="results/sensitivity/anova.csv",
+        snaps="results/sensitivity/level_snaps.csv",
+        missing="results/sensitivity/missing_responses.csv",
+        figure=report(
+            "results/sensitivity/main_effects.png",
+            caption="../report/sensitivity_main_effects.rst",
+            category="5 Sensitivity",
+        ),
+    log:
+        "logs/sensitivity/sensitivity_main_effects.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        purpose=config["sensitivity"]["purpose"],
+        j_ref_A_cm2=config["sensitivity"]["j_ref_A_cm2"],
+        levels=config["sensitivity"]["levels"],
+        level_tolerance=config["sensitivity"]["level_tolerance"],
+        missing_response=config["sensitivity"]["missing_response"],
+    script:
+        "../scripts/sensitivity_main_effects.py"
+
+
+rule sensitivity_model:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+    output:
+        sweeps="results/sensitivity/model_sweeps.csv",
+        derivatives="results/sensitivity/model_derivatives.csv",
+        summary="results/sensitivity/model_sweep_summary.csv",
+        figure=report(
+            "results/sensitivity/model_sweeps.png",
+            caption="../report/sensitivity_model_sweeps.rst",
+            category="5 Sensitivity",
+        ),
+    log:
+        "logs/sensitivity/sensitivity_model.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        centre=config["sensitivity"]["centre"],
+        bounds=config["bounds"],
+        j_A_cm2=config["sensitivity"]["j_ref_A_cm2"],
+        sweep_points=config["sensitivity"]["sweep_points"],
+        derivative_rel_step=config["sensitivity"]["derivative_rel_step"],
+    script:
+        "../scripts/sensitivity_model.py"
+
+
+rule sensitivity_paper_comparison:
+    input:
+        response_table=rules.sensitivity_main_effects.output.response_table,
+        model_summary=rules.sensitivity_model.output.summary,
+    output:
+        "results/sensitivity/paper_comparison.csv",
+    log:
+        "logs/sensitivity/sensitivity_paper_comparison.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    script:
+        "../scripts/sensitivity_paper_comparison.py"
+
+
+STAGE_TARGETS["sensitivity"] = [
+    *rules.sensitivity_main_effects.output,
+    *rules.sensitivity_model.output,
+    *rules.sensitivity_paper_comparison.output,
+]

@@ -1,0 +1,46 @@
+"""One-factor-at-a-time sweeps and local derivatives of the active model."""
+
+import logging
+
+from dmfcflow import sensitivity as sens
+from dmfcflow.parameters import load_parameter_set
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv
+
+log = logging.getLogger("dmfcflow.sensitivity")
+
+
+def main(snakemake):
+    prm = snakemake.params
+    path = str(snakemake.input.coefficients)
+    try:
+        p = load_parameter_set(path)
+    except (ValueError, KeyError) as err:
+        raise DmfcflowError(f"{path}: {err}") from err
+    try:
+        sweeps = sens.one_factor_sweeps(p, prm.centre, prm.bounds, prm.j_A_cm2, prm.sweep_points)
+        derivs = sens.local_derivatives(
+            p, prm.centre, prm.bounds, prm.j_A_cm2, prm.derivative_rel_step
+        )
+    except sens.SensitivityError as err:
+        raise DmfcflowError(f"{err} (config sections 'sensitivity' and 'bounds')") from err
+    summary = sens.sweep_summary(sweeps)
+    for _, d in derivs.iterrows():
+        log.info(
+            "j = %g: dV/d%s = %.4g %s (x range: %.4g V)%s",
+            d.j_A_cm2,
+            d.factor,
+            d.dV_dx,
+            d.dV_dx_unit,
+            d.dV_over_range_V,
+            "" if d.success else "  [derivative did not converge]",
+        )
+    n_nan = int(sweeps["V_V"].isna().sum())
+    if n_nan:
+        log.warning("%d sweep points are past the limiting current (V = NaN)", n_nan)
+    write_csv(sweeps, snakemake.output.sweeps)
+    write_csv(derivs, snakemake.output.derivatives)
+    write_csv(summary, snakemake.output.summary)
+    sens.plot_model_sweeps(sweeps, prm.centre, snakemake.output.figure)
+
+
+run(snakemake, main)
