@@ -26,3 +26,10 @@ rule all:
 
 
 include: "workflow/rules/audit.smk"
+include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/validate.smk"
+include: "workflow/rules/preprocess.smk"
+include: "workflow/rules/fit.smk"
+include: "workflow/rules/strategy.smk"
+include: "workflow/rules/analysis.smk"
+include: "workflow/rules/bench.smk"

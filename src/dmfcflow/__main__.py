@@ -1,0 +1,5 @@
+"""``python -m dmfcflow`` is the ``dmfcflow`` command."""
+
+from dmfcflow.cli import main
+
+raise SystemExit(main())

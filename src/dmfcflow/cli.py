@@ -1,0 +1,155 @@
+"""The ``dmfcflow`` command line.
+
+Subcommands (``dmfcflow --help`` lists them):
+
+- ``dmfcflow validate RAW_DIR [--json PATH]``: check a raw-data folder against the
+  data contract; prints a short summary and exits 0, or prints every problem found
+  and exits 1 (writing nothing).
+- ``dmfcflow parameters [NAME_OR_PATH]``: list the shipped parameter sets, or print
+  one set's values.
+
+Adding a subcommand: write ``configure(parser)`` (adds arguments to an
+``argparse.ArgumentParser``) and ``handler(args) -> int`` (the exit code), then add one
+``Subcommand(...)`` entry to ``SUBCOMMANDS``. A handler reports a user error by raising
+``ValueError`` (or ``DmfcflowError``/``OSError``); ``main`` prints it and exits 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from dmfcflow import __version__
+from dmfcflow.workflow_support import DmfcflowError
+
+EXIT_OK = 0
+EXIT_INVALID = 1
+
+
+@dataclass(frozen=True)
+class Subcommand:
+    """One ``dmfcflow NAME`` command: help text, argument setup and handler."""
+
+    name: str
+    help: str
+    configure: Callable[[argparse.ArgumentParser], None]
+    handler: Callable[[argparse.Namespace], int]
+    description: str = ""
+
+
+# --- dmfcflow validate --------------------------------------------------------------
+
+
+def _configure_validate(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("raw_dir", metavar="RAW_DIR", help="folder with the raw test runs")
+    parser.add_argument(
+        "--json",
+        metavar="PATH",
+        help="also write the machine-readable summary to PATH (only if the data are valid)",
+    )
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing when valid")
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from dmfcflow.rawdata import format_summary, load_raw, summarize
+    from dmfcflow.workflow_support import write_json
+
+    summary = summarize(load_raw(args.raw_dir))
+    if args.json:
+        write_json(summary, args.json)
+    if not args.quiet:
+        print(format_summary(summary))
+    return EXIT_OK
+
+
+# --- dmfcflow parameters ------------------------------------------------------------
+
+
+def _configure_parameters(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "name",
+        nargs="?",
+        metavar="NAME_OR_PATH",
+        help="a shipped set name or a YAML/CSV file; omitted: list the shipped sets",
+    )
+
+
+def _parameters(args: argparse.Namespace) -> int:
+    from dmfcflow.parameters import (
+        PARAMETER_NAMES,
+        load_parameter_set,
+        shipped_parameter_sets,
+    )
+
+    if args.name is None:
+        for name in shipped_parameter_sets():
+            citation = " ".join(load_parameter_set(name).citation.split())
+            print(f"{name}\t{citation}")
+        return EXIT_OK
+    try:
+        params = load_parameter_set(args.name)
+    except (FileNotFoundError, KeyError) as err:
+        raise ValueError(str(err).strip("'\"")) from None
+    print(f"# {params.name}")
+    if params.citation:
+        print(f"# {' '.join(params.citation.split())}")
+    print("name\tvalue\tunit")
+    for name in PARAMETER_NAMES:
+        print(f"{name}\t{params[name]:.10g}\t{params.units.get(name, '')}")
+    return EXIT_OK
+
+
+SUBCOMMANDS: tuple[Subcommand, ...] = (
+    Subcommand(
+        "validate",
+        "check a raw-data folder against the data contract",
+        _configure_validate,
+        _validate,
+        "Check RAW_DIR (runs.csv, polarization.csv, hfr.csv, steps.csv, step_response.csv, "
+        "cell.yaml). Prints a summary and exits 0 when valid; prints every problem (file, "
+        "line, column, what was expected) and exits 1 otherwise, writing nothing.",
+    ),
+    Subcommand(
+        "parameters",
+        "list the shipped model parameter sets or print one",
+        _configure_parameters,
+        _parameters,
+    ),
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with one subparser per entry of ``SUBCOMMANDS``."""
+    parser = argparse.ArgumentParser(
+        prog="dmfcflow",
+        description=(
+            "dmfcflow: voltage-stabilising operating strategies for active direct methanol "
+            "fuel cells. The workflow itself runs with `snakemake`; these commands are "
+            "helpers around it."
+        ),
+    )
+    parser.add_argument("--version", action="version", version=f"dmfcflow {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for command in SUBCOMMANDS:
+        child = sub.add_parser(
+            command.name, help=command.help, description=command.description or command.help
+        )
+        command.configure(child)
+        child.set_defaults(handler=command.handler)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``dmfcflow`` console script; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except (ValueError, DmfcflowError, OSError) as err:
+        print(f"dmfcflow {args.command}: {err}", file=sys.stderr)
+        return EXIT_INVALID
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

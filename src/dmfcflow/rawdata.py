@@ -1,0 +1,781 @@
+"""Raw test-run data: loading and validation of the ``data/raw/`` contract (SPEC §3).
+
+``load_raw(raw_dir)`` reads the six files of a raw-data folder, checks every cell and
+the relations between the files, and returns a :class:`RawData`. Anything wrong raises
+:class:`RawDataError`, whose message lists *every* problem found (up to
+``MAX_PROBLEMS_PER_FILE`` per file), each naming the file, the line as an editor shows
+it (the header is line 1), the column and what was expected.
+
+Files and columns (all required unless marked optional):
+
+==================== ===================================================================
+file                 columns
+==================== ===================================================================
+runs.csv             run_id, purpose, seq, start_h, T_K, C_M_mol_L, F_M_ccm, F_A_sccm
+polarization.csv     run_id, t_h, j_A_cm2, V_V, co2_ppm (optional)
+hfr.csv              T_K, asr_ohm_cm2, t_h (optional)
+steps.csv            step_id, t_step_s, T_K_before, T_K_after, C_M_mol_L_before,
+                     C_M_mol_L_after, F_M_ccm_before, F_M_ccm_after, F_A_sccm_before,
+                     F_A_sccm_after
+step_response.csv    step_id, t_s, V_V, j_A_cm2, T_K, C_M_mol_L, F_M_ccm, F_A_sccm
+cell.yaml            active_area_cm2 (required); membrane, flow_field, source (recommended)
+==================== ===================================================================
+
+An optional column, when present, must be complete (leave the column out otherwise).
+The physical limits every numeric column must respect are in :data:`PHYSICAL_LIMITS`;
+``limits_table()`` renders them as the Markdown table the README quotes.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+PURPOSES: tuple[str, ...] = ("design", "degradation", "validation", "reference")
+MIN_POINTS_PER_RUN = 3
+MIN_SAMPLES_PER_STEP = 3
+MAX_PROBLEMS_PER_FILE = 25
+# Relative tolerance when comparing commanded step_response values with steps.csv.
+COMMAND_RTOL = 1e-3
+
+
+class RawDataError(ValueError):
+    """Invalid raw data. ``problems`` lists each :class:`Problem`; the message shows them."""
+
+    def __init__(self, problems: list[Problem], raw_dir: str | Path = "", omitted=None):
+        self.problems = list(problems)
+        self.raw_dir = str(raw_dir)
+        self.omitted = dict(omitted or {})
+        n = len(self.problems) + sum(self.omitted.values())
+        head = f"invalid raw data in {self.raw_dir}: " if self.raw_dir else "invalid raw data: "
+        lines = [head + f"{n} problem{'s' if n != 1 else ''}"]
+        lines += [f"  - {p}" for p in self.problems]
+        for name, count in sorted(self.omitted.items()):
+            lines.append(f"  - {name}: {count} more problem(s) not shown")
+        super().__init__("\n".join(lines))
+
+    def __reduce__(self):
+        return (type(self), (self.problems, self.raw_dir, self.omitted))
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One problem: ``file`` (name in raw_dir), editor ``line`` (or None), ``column``."""
+
+    file: str
+    message: str
+    line: int | None = None
+    column: str | None = None
+
+    def __str__(self) -> str:
+        where = self.file
+        if self.line is not None:
+            where += f" line {self.line}"
+        if self.column is not None:
+            where += f", column {self.column}"
+        return f"{where}: {self.message}"
+
+
+@dataclass(frozen=True)
+class Limit:
+    """Allowed closed/open interval ``[low, high]`` of a column, in ``unit``."""
+
+    low: float
+    high: float
+    unit: str
+    low_open: bool = False
+    high_open: bool = False
+    note: str = ""
+
+    def contains(self, value):
+        """Whether ``value`` (scalar or array; NaN is outside) lies in the interval."""
+        value = np.asarray(value, dtype=float)
+        above = value > self.low if self.low_open else value >= self.low
+        below = value < self.high if self.high_open else value <= self.high
+        return above & below
+
+    def describe(self) -> str:
+        left = "(" if self.low_open else "["
+        right = ")" if self.high_open else "]"
+        return f"{left}{self.low:g}, {self.high:g}{right} {self.unit}"
+
+
+# Physical limits of every numeric column (the README quotes this table). They reject
+# values that cannot be right for a liquid-fed single DMFC, and catch unit mix-ups;
+# they are deliberately wider than any design space (the paper's second stack ran to
+# 2.5 A/cm2, which passes).
+PHYSICAL_LIMITS: dict[str, Limit] = {
+    "T_K": Limit(273.0, 373.0, "K", note="liquid feed: between freezing and boiling water"),
+    "C_M_mol_L": Limit(0.0, 5.0, "mol/L", low_open=True, note="dilute methanol feed; ln(C_M)"),
+    "F_M_ccm": Limit(0.0, 100.0, "cm3/min", low_open=True, note="methanol solution feed > 0"),
+    "F_A_sccm": Limit(0.0, 5000.0, "sccm", low_open=True, note="air feed > 0"),
+    "j_A_cm2": Limit(0.0, 5.0, "A/cm2", note="above 5 looks like mA/cm2"),
+    "V_V": Limit(-0.05, 1.3, "V", note="below -0.05 V is negative beyond noise"),
+    "co2_ppm": Limit(0.0, 1.0e6, "ppm", note="a volume fraction"),
+    "asr_ohm_cm2": Limit(0.0, 10.0, "ohm cm2", low_open=True, note="above 10 looks like mOhm cm2"),
+    "t_h": Limit(0.0, 1.0e5, "h", note="cumulative operating hours"),
+    "start_h": Limit(0.0, 1.0e5, "h", note="cumulative hours at the start of the run"),
+    "t_s": Limit(0.0, 1.0e6, "s", note="time since the start of the step experiment"),
+    "t_step_s": Limit(0.0, 1.0e6, "s", note="time of the step within the experiment"),
+    "seq": Limit(0.0, 1.0e6, "-", note="integer run order"),
+    "active_area_cm2": Limit(0.0, 1.0e4, "cm2", low_open=True, note="cell.yaml"),
+}
+
+
+def _hint(column: str, value: float) -> str:
+    """Likely cause of an out-of-range value (unit mix-ups), or ''."""
+    base = _base_column(column)
+    if base == "j_A_cm2" and value > PHYSICAL_LIMITS["j_A_cm2"].high:
+        return "; this looks like mA/cm2: give current density in A/cm2 (divide by 1000)"
+    if base == "V_V" and value < PHYSICAL_LIMITS["V_V"].low:
+        return "; the voltage is negative beyond measurement noise (cell reversal or sign error)"
+    if base == "V_V" and value > 100:
+        return "; this looks like mV: give voltage in V"
+    if base == "T_K" and 0 <= value <= 100:
+        return "; this looks like degrees Celsius: give temperature in K (add 273.15)"
+    if base == "asr_ohm_cm2" and value > PHYSICAL_LIMITS["asr_ohm_cm2"].high:
+        return "; this looks like mOhm cm2: give resistance in ohm cm2"
+    return ""
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    """Columns of one raw CSV file."""
+
+    name: str
+    required: tuple[str, ...]
+    optional: tuple[str, ...] = ()
+    text: tuple[str, ...] = ()
+    integer: tuple[str, ...] = ()
+
+    @property
+    def filename(self) -> str:
+        return f"{self.name}.csv"
+
+
+STEP_COLUMNS: tuple[str, ...] = tuple(
+    f"{f}_{when}" for f in FACTORS for when in ("before", "after")
+)
+TABLES: dict[str, TableSpec] = {
+    "runs": TableSpec(
+        "runs",
+        ("run_id", "purpose", "seq", "start_h", *FACTORS),
+        text=("run_id", "purpose"),
+        integer=("seq",),
+    ),
+    "polarization": TableSpec(
+        "polarization", ("run_id", "t_h", "j_A_cm2", "V_V"), ("co2_ppm",), text=("run_id",)
+    ),
+    "hfr": TableSpec("hfr", ("T_K", "asr_ohm_cm2"), ("t_h",)),
+    "steps": TableSpec("steps", ("step_id", "t_step_s", *STEP_COLUMNS), text=("step_id",)),
+    "step_response": TableSpec(
+        "step_response", ("step_id", "t_s", "V_V", "j_A_cm2", *FACTORS), text=("step_id",)
+    ),
+}
+CELL_FILE = "cell.yaml"
+CELL_REQUIRED = ("active_area_cm2",)
+CELL_RECOMMENDED = ("membrane", "flow_field", "source")
+RAW_FILES: tuple[str, ...] = (*(t.filename for t in TABLES.values()), CELL_FILE)
+
+
+@dataclass
+class RawData:
+    """Validated raw data; columns exactly as the contract (optional ones when present)."""
+
+    runs: pd.DataFrame
+    polarization: pd.DataFrame
+    hfr: pd.DataFrame
+    steps: pd.DataFrame
+    step_response: pd.DataFrame
+    cell: dict
+    raw_dir: Path = field(default_factory=Path)
+
+    def points_per_run(self) -> dict[str, int]:
+        counts = self.polarization.groupby("run_id", sort=True).size()
+        return {str(k): int(v) for k, v in counts.items()}
+
+
+def _base_column(column: str) -> str:
+    for suffix in ("_before", "_after"):
+        if column.endswith(suffix):
+            return column[: -len(suffix)]
+    return column
+
+
+class _Collector:
+    """Problems per file, keeping at most ``cap`` of each file."""
+
+    def __init__(self, cap: int = MAX_PROBLEMS_PER_FILE):
+        self.cap = cap
+        self.problems: list[Problem] = []
+        self.count: dict[str, int] = {}
+
+    def add(self, file: str, message: str, line=None, column=None) -> None:
+        self.count[file] = self.count.get(file, 0) + 1
+        if self.count[file] <= self.cap:
+            line = None if line is None else int(line)
+            self.problems.append(Problem(file, message, line, column))
+
+    def has(self, file: str) -> bool:
+        return self.count.get(file, 0) > 0
+
+    def omitted(self) -> dict[str, int]:
+        return {f: n - self.cap for f, n in self.count.items() if n > self.cap}
+
+
+_NAN_WORDS = {"nan", "-nan", "+nan", "na", "n/a", "null", "none", "#n/a", "nat"}
+_DECIMAL_COMMA = re.compile(r"^[-+]?\d+,\d+$")
+
+
+def _read_table(path: Path, spec: TableSpec, out: _Collector):
+    """Parse one CSV file into a frame of stripped strings plus editor line numbers."""
+    fname = spec.filename
+    expected = ", ".join(spec.required)
+    if spec.optional:
+        expected += " (optional: " + ", ".join(spec.optional) + ")"
+    if not path.is_file():
+        out.add(fname, f"file not found in {path.parent}; expected a CSV with columns {expected}")
+        return None
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as err:
+        out.add(fname, f"not UTF-8 text ({err.reason} at byte {err.start}); expected a CSV file")
+        return None
+    if not text.strip():
+        out.add(fname, f"the file is empty; expected a header line with columns {expected}")
+        return None
+    reader = csv.reader(io.StringIO(text))
+    header = None
+    for row in reader:
+        if any(cell.strip() for cell in row):
+            header = [cell.strip() for cell in row]
+            header_line = reader.line_num
+            break
+    if header is None:
+        out.add(fname, f"has no header line; expected a header with columns {expected}")
+        return None
+    seen: dict[str, int] = {}
+    for col in header:
+        seen[col] = seen.get(col, 0) + 1
+    bad = False
+    for col, n in seen.items():
+        if n > 1:
+            out.add(fname, f"column appears {n} times in the header", header_line, col or "''")
+            bad = True
+    missing = [c for c in spec.required if c not in seen]
+    extra = [c for c in header if c not in spec.required and c not in spec.optional]
+    if missing:
+        out.add(
+            fname,
+            f"missing column(s) {', '.join(missing)}; expected columns {expected}",
+            header_line,
+        )
+        bad = True
+    for col in extra:
+        out.add(
+            fname,
+            f"unexpected column {col!r} in the header; expected columns {expected}",
+            header_line,
+            col or "''",
+        )
+        bad = True
+    if bad:
+        return None
+    rows, lines = [], []
+    for row in reader:
+        if not any(cell.strip() for cell in row):
+            continue
+        if len(row) != len(header):
+            out.add(
+                fname,
+                f"has {len(row)} fields, expected {len(header)} (one per header column)",
+                reader.line_num,
+            )
+            continue
+        rows.append([cell.strip() for cell in row])
+        lines.append(reader.line_num)
+    if not rows and not out.has(fname):
+        out.add(fname, f"has a header but no data rows; expected rows with columns {expected}")
+        return None
+    frame = pd.DataFrame(rows, columns=header, dtype=object)
+    return frame, np.asarray(lines, dtype=int)
+
+
+def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Collector):
+    """Typed frame (text, integer and float columns) and a per-row 'all cells ok' mask."""
+    fname = spec.filename
+    ok = np.ones(len(frame), dtype=bool)
+    typed = {}
+    columns = [c for c in (*spec.required, *spec.optional) if c in frame.columns]
+    for col in columns:
+        raw = frame[col].astype(str)
+        if col in spec.text:
+            empty = (raw == "").to_numpy()
+            for i in np.flatnonzero(empty):
+                out.add(fname, "missing value (empty cell); expected an identifier", lines[i], col)
+            ok &= ~empty
+            typed[col] = raw.to_numpy(dtype=object)
+            continue
+        values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+        limit = PHYSICAL_LIMITS.get(_base_column(col))
+        unit = f" in {limit.unit}" if limit else ""
+        for i in np.flatnonzero(~np.isfinite(values)):
+            cell = raw.iloc[i]
+            if cell == "":
+                msg = f"missing value (empty cell); expected a number{unit}"
+            elif cell.lower() in _NAN_WORDS:
+                msg = f"NaN/missing marker {cell!r} is not allowed; expected a number{unit}"
+            elif np.isinf(values[i]):
+                msg = f"infinite value {cell!r}; expected a finite number{unit}"
+            elif _DECIMAL_COMMA.match(cell):
+                msg = (
+                    f"non-numeric value {cell!r} (decimal comma?); expected a number{unit} "
+                    "with a decimal point"
+                )
+            else:
+                msg = f"non-numeric value {cell!r}; expected a number{unit}"
+            out.add(fname, msg, lines[i], col)
+            ok[i] = False
+        finite = np.isfinite(values)
+        if col in spec.integer:
+            frac = finite & (np.abs(values - np.round(values)) > 1e-9)
+            for i in np.flatnonzero(frac):
+                out.add(
+                    fname, f"{raw.iloc[i]!r} is not an integer; expected an integer", lines[i], col
+                )
+            ok &= ~frac
+        if limit is not None:
+            inside = limit.contains(values)
+            for i in np.flatnonzero(finite & ~inside):
+                out.add(
+                    fname,
+                    f"value {raw.iloc[i]} is outside the physical range; expected "
+                    f"{col} in {limit.describe()}" + _hint(col, values[i]),
+                    lines[i],
+                    col,
+                )
+            ok &= inside | ~finite
+        typed[col] = values
+    result = pd.DataFrame(typed, columns=columns)
+    for col in spec.text:
+        if col in result:
+            result[col] = result[col].astype(str)
+    for col in spec.integer:
+        if col in result and np.all(np.isfinite(result[col])):
+            result[col] = result[col].round().astype(np.int64)
+    return result, ok
+
+
+def _check_unique(frame, lines, column, fname, out: _Collector, what: str) -> None:
+    first: dict = {}
+    for value, line in zip(frame[column], lines, strict=True):
+        if value == "":
+            continue
+        if value in first:
+            out.add(
+                fname, f"duplicate {what} {value!r} (first on line {first[value]})", line, column
+            )
+        else:
+            first[value] = line
+
+
+def _check_runs(runs, lines, out: _Collector) -> None:
+    fname = TABLES["runs"].filename
+    _check_unique(runs, lines, "run_id", fname, out, "run id")
+    for value, line in zip(runs["purpose"], lines, strict=True):
+        if value != "" and value not in PURPOSES:
+            out.add(
+                fname,
+                f"purpose {value!r} is not one of {', '.join(PURPOSES)}",
+                line,
+                "purpose",
+            )
+    seq = runs["seq"].to_numpy(dtype=float)
+    first: dict = {}
+    for value, line in zip(seq, lines, strict=True):
+        if not np.isfinite(value):
+            continue
+        if value in first:
+            out.add(
+                fname,
+                f"duplicate seq {value:g} (first on line {first[value]}); seq is the run order "
+                "and must be unique",
+                line,
+                "seq",
+            )
+        else:
+            first[value] = line
+    start = runs["start_h"].to_numpy(dtype=float)
+    good = np.isfinite(seq) & np.isfinite(start)
+    if len(first) != int(np.isfinite(seq).sum()):
+        return  # duplicate seq: the run order is undefined
+    order = np.flatnonzero(good)[np.argsort(seq[good], kind="stable")]
+    for prev, cur in zip(order[:-1], order[1:], strict=True):
+        if start[cur] < start[prev]:
+            out.add(
+                fname,
+                f"start_h {start[cur]:g} of run {runs['run_id'].iloc[cur]!r} (seq "
+                f"{seq[cur]:g}) is before start_h {start[prev]:g} of the previous run "
+                f"{runs['run_id'].iloc[prev]!r} (seq {seq[prev]:g}, line {lines[prev]}); "
+                "expected runs in seq order to start in time order",
+                lines[cur],
+                "start_h",
+            )
+
+
+def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector) -> None:
+    fname = TABLES["polarization"].filename
+    known = {} if runs is None else dict(zip(runs["run_id"], zip(runs["start_h"], run_lines)))
+    if runs is not None:
+        for run_id, t_h, line, ok in zip(pol["run_id"], pol["t_h"], pol_lines, pol_ok, strict=True):
+            if run_id == "":
+                continue
+            if run_id not in known:
+                out.add(
+                    fname, f"point of unknown run {run_id!r}; it is not in runs.csv", line, "run_id"
+                )
+            elif ok and np.isfinite(known[run_id][0]) and t_h < known[run_id][0] - 1e-9:
+                out.add(
+                    fname,
+                    f"t_h {t_h:g} is before the start of run {run_id!r} (start_h "
+                    f"{known[run_id][0]:g} on runs.csv line {known[run_id][1]}); expected "
+                    "t_h >= start_h",
+                    line,
+                    "t_h",
+                )
+    counts = pol.groupby("run_id", sort=False).size()
+    where = pd.Series(pol_lines).groupby(pol["run_id"].to_numpy(), sort=False).agg(list)
+    if runs is None:
+        return
+    for run_id, run_line in zip(runs["run_id"], run_lines, strict=True):
+        n = int(counts.get(run_id, 0))
+        if n < MIN_POINTS_PER_RUN:
+            found = f" (lines {', '.join(str(x) for x in where[run_id])})" if n else ""
+            out.add(
+                fname,
+                f"run {run_id!r} (runs.csv line {run_line}) has {n} point(s){found}; "
+                f"expected at least {MIN_POINTS_PER_RUN} points per run",
+                column="run_id",
+            )
+
+
+def _check_steps(steps, step_lines, resp, resp_lines, resp_ok, out: _Collector) -> None:
+    sname = TABLES["steps"].filename
+    rname = TABLES["step_response"].filename
+    if steps is not None:
+        _check_unique(steps, step_lines, "step_id", sname, out, "step id")
+    if steps is None or resp is None:
+        return
+    known = {sid: i for i, sid in enumerate(steps["step_id"])}
+    for sid, line in zip(resp["step_id"], resp_lines, strict=True):
+        if sid != "" and sid not in known:
+            out.add(
+                rname, f"sample of unknown step {sid!r}; it is not in steps.csv", line, "step_id"
+            )
+    groups = pd.Series(np.arange(len(resp))).groupby(resp["step_id"].to_numpy(), sort=False)
+    members = {k: v.to_numpy() for k, v in groups}
+    for sid, i_step in known.items():
+        idx = members.get(sid, np.array([], dtype=int))
+        if len(idx) < MIN_SAMPLES_PER_STEP:
+            out.add(
+                rname,
+                f"step {sid!r} (steps.csv line {step_lines[i_step]}) has {len(idx)} sample(s); "
+                f"expected at least {MIN_SAMPLES_PER_STEP}",
+                column="step_id",
+            )
+            continue
+        t = resp["t_s"].to_numpy()[idx]
+        good = resp_ok[idx]
+        for k in range(1, len(idx)):
+            if good[k] and good[k - 1] and not t[k] > t[k - 1]:
+                out.add(
+                    rname,
+                    f"t_s {t[k]:g} of step {sid!r} does not increase (previous sample "
+                    f"t_s {t[k - 1]:g} on line {resp_lines[idx[k - 1]]}); expected samples in "
+                    "time order",
+                    resp_lines[idx[k]],
+                    "t_s",
+                )
+        t_step = steps["t_step_s"].iloc[i_step]
+        if not np.isfinite(t_step):
+            continue
+        for factor in FACTORS:
+            before = steps[f"{factor}_before"].iloc[i_step]
+            after = steps[f"{factor}_after"].iloc[i_step]
+            command = resp[factor].to_numpy()[idx]
+            for k, i in enumerate(idx):
+                if not good[k] or t[k] == t_step:
+                    continue
+                when, target = ("before", before) if t[k] < t_step else ("after", after)
+                if not np.isfinite(target):
+                    continue
+                if abs(command[k] - target) > COMMAND_RTOL * max(abs(target), 1e-12):
+                    out.add(
+                        rname,
+                        f"commanded {factor} {command[k]:g} at t_s {t[k]:g} of step {sid!r} "
+                        f"differs from {factor}_{when} {target:g} (steps.csv line "
+                        f"{step_lines[i_step]}, step at t_step_s {t_step:g})",
+                        resp_lines[i],
+                        factor,
+                    )
+
+
+def _read_cell(path: Path, out: _Collector) -> dict | None:
+    if not path.is_file():
+        out.add(
+            CELL_FILE,
+            f"file not found in {path.parent}; expected a YAML mapping with "
+            f"{', '.join(CELL_REQUIRED)} (recommended: {', '.join(CELL_RECOMMENDED)})",
+        )
+        return None
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8-sig"))
+    except UnicodeDecodeError as err:
+        out.add(CELL_FILE, f"not UTF-8 text ({err.reason}); expected a YAML file")
+        return None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        reason = getattr(err, "problem", None) or str(err)
+        out.add(CELL_FILE, f"not valid YAML ({reason})", line)
+        return None
+    if doc is None:
+        out.add(CELL_FILE, "the file is empty; expected a YAML mapping with active_area_cm2")
+        return None
+    if not isinstance(doc, dict):
+        out.add(
+            CELL_FILE,
+            f"expected a YAML mapping (key: value lines), got a {type(doc).__name__}",
+        )
+        return None
+    for key in CELL_REQUIRED:
+        if key not in doc:
+            out.add(CELL_FILE, f"missing key {key!r}; expected the active area in cm2", column=key)
+            continue
+        value = doc[key]
+        limit = PHYSICAL_LIMITS[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            out.add(CELL_FILE, f"{key} is {value!r}; expected a number in {limit.unit}", column=key)
+        elif not math.isfinite(value) or not limit.contains(float(value)):
+            out.add(
+                CELL_FILE,
+                f"{key} {value!r} is outside the physical range; expected {key} in "
+                f"{limit.describe()}",
+                column=key,
+            )
+    return doc
+
+
+def load_raw(raw_dir: str | Path) -> RawData:
+    """Read and validate the raw-data folder ``raw_dir``; raise :class:`RawDataError`."""
+    raw_dir = Path(raw_dir)
+    out = _Collector()
+    if not raw_dir.is_dir():
+        raise RawDataError(
+            [
+                Problem(
+                    str(raw_dir), f"not a directory; expected a folder with {', '.join(RAW_FILES)}"
+                )
+            ],
+            raw_dir,
+        )
+    parsed: dict[str, tuple[pd.DataFrame, np.ndarray, np.ndarray] | None] = {}
+    for name, spec in TABLES.items():
+        table = _read_table(raw_dir / spec.filename, spec, out)
+        if table is None:
+            parsed[name] = None
+            continue
+        frame, lines = table
+        typed, ok = _convert(frame, lines, spec, out)
+        parsed[name] = (typed, lines, ok)
+    cell = _read_cell(raw_dir / CELL_FILE, out)
+
+    runs = parsed["runs"]
+    if runs is not None:
+        _check_runs(runs[0], runs[1], out)
+    pol = parsed["polarization"]
+    if pol is not None:
+        _check_polarization(
+            pol[0],
+            pol[1],
+            None if runs is None else runs[0],
+            None if runs is None else runs[1],
+            pol[2],
+            out,
+        )
+    steps, resp = parsed["steps"], parsed["step_response"]
+    if steps is not None or resp is not None:
+        _check_steps(
+            None if steps is None else steps[0],
+            None if steps is None else steps[1],
+            None if resp is None else resp[0],
+            None if resp is None else resp[1],
+            None if resp is None else resp[2],
+            out,
+        )
+    if out.problems:
+        order = {name: i for i, name in enumerate(RAW_FILES)}
+        problems = sorted(
+            out.problems, key=lambda p: (order.get(p.file, -1), p.line is not None, p.line or 0)
+        )
+        raise RawDataError(problems, raw_dir, out.omitted())
+    return RawData(
+        runs=parsed["runs"][0],
+        polarization=parsed["polarization"][0],
+        hfr=parsed["hfr"][0],
+        steps=parsed["steps"][0],
+        step_response=parsed["step_response"][0],
+        cell=dict(cell),
+        raw_dir=raw_dir,
+    )
+
+
+def file_sha256(path: str | Path) -> str:
+    """SHA-256 hex digest of a file's bytes."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def _plain(value):
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return str(value)
+
+
+def _stepped(steps: pd.DataFrame) -> dict[str, list[str]]:
+    result = {}
+    for _, row in steps.iterrows():
+        changed = [
+            f
+            for f in FACTORS
+            if abs(row[f"{f}_after"] - row[f"{f}_before"])
+            > COMMAND_RTOL * max(abs(row[f"{f}_before"]), 1e-12)
+        ]
+        result[str(row["step_id"])] = changed
+    return result
+
+
+def summarize(raw: RawData) -> dict:
+    """Summary of validated raw data: counts, points per run, ranges, checksums, warnings.
+
+    Deterministic (no timestamps or absolute paths) so the workflow's marker file has
+    reproducible bytes.
+    """
+    runs, pol = raw.runs, raw.polarization
+    per_purpose = {p: int((runs["purpose"] == p).sum()) for p in PURPOSES}
+    points = raw.points_per_run()
+    ocv_runs = sorted({str(r) for r in pol.loc[pol["j_A_cm2"] == 0.0, "run_id"]})
+    warnings = []
+    for purpose, n in per_purpose.items():
+        if n == 0:
+            warnings.append(f"runs.csv: no runs of purpose {purpose!r}")
+    no_ocv = sorted(set(points) - set(ocv_runs))
+    if no_ocv:
+        warnings.append(
+            f"polarization.csv: {len(no_ocv)} run(s) without an open-circuit (j = 0) point: "
+            + ", ".join(no_ocv)
+        )
+    if "co2_ppm" not in pol.columns:
+        warnings.append("polarization.csv: no co2_ppm column; the crossover model needs it")
+    for key in CELL_RECOMMENDED:
+        if key not in raw.cell:
+            warnings.append(f"cell.yaml: recommended key {key!r} is missing")
+    samples = raw.step_response.groupby("step_id", sort=True).size()
+
+    def span(frame, col):
+        return [float(frame[col].min()), float(frame[col].max())]
+
+    files = {}
+    for name in RAW_FILES:
+        entry = {"sha256": file_sha256(raw.raw_dir / name)}
+        stem = name.rsplit(".", 1)[0]
+        if stem in TABLES:
+            entry["rows"] = int(len(getattr(raw, stem)))
+        files[name] = entry
+    return {
+        "valid": True,
+        "raw_dir": str(raw.raw_dir),
+        "files": files,
+        "runs": {
+            "n_runs": int(len(runs)),
+            "per_purpose": per_purpose,
+            "run_ids_per_purpose": {
+                p: sorted(str(r) for r in runs.loc[runs["purpose"] == p, "run_id"])
+                for p in PURPOSES
+            },
+            "ranges": {f: span(runs, f) for f in FACTORS},
+        },
+        "polarization": {
+            "n_points": int(len(pol)),
+            "points_per_run": points,
+            "runs_with_ocv": len(ocv_runs),
+            "has_co2_ppm": "co2_ppm" in pol.columns,
+            "ranges": {c: span(pol, c) for c in ("t_h", "j_A_cm2", "V_V")},
+        },
+        "hfr": {
+            "n_readings": int(len(raw.hfr)),
+            "has_t_h": "t_h" in raw.hfr.columns,
+            "ranges": {c: span(raw.hfr, c) for c in ("T_K", "asr_ohm_cm2")},
+        },
+        "steps": {
+            "n_steps": int(len(raw.steps)),
+            "n_samples": int(len(raw.step_response)),
+            "samples_per_step": {str(k): int(v) for k, v in samples.items()},
+            "stepped_parameters": _stepped(raw.steps),
+        },
+        "cell": _plain(raw.cell),
+        "limits": {name: limit_row(name) for name in PHYSICAL_LIMITS},
+        "warnings": warnings,
+    }
+
+
+def limit_row(name: str) -> dict:
+    """One row of the limits table as plain data."""
+    lim = PHYSICAL_LIMITS[name]
+    return {"range": lim.describe(), "low": lim.low, "high": lim.high, "note": lim.note}
+
+
+def limits_table() -> str:
+    """The physical limits as a Markdown table (quoted in the README)."""
+    lines = ["| column | allowed range | note |", "|---|---|---|"]
+    for name, lim in PHYSICAL_LIMITS.items():
+        lines.append(f"| `{name}` | {lim.describe()} | {lim.note} |")
+    return "\n".join(lines)
+
+
+def format_summary(summary: dict) -> str:
+    """A few human-readable lines of ``summarize()`` output (used by the CLI)."""
+    runs = summary["runs"]
+    pol = summary["polarization"]
+    purposes = ", ".join(f"{n} {p}" for p, n in runs["per_purpose"].items())
+    points = list(pol["points_per_run"].values())
+    lines = [
+        f"raw data in {summary['raw_dir']} is valid",
+        f"  runs: {runs['n_runs']} ({purposes})",
+        f"  polarization: {pol['n_points']} points, {min(points)}-{max(points)} per run, "
+        f"{pol['runs_with_ocv']} runs with an OCV point, "
+        f"co2_ppm {'present' if pol['has_co2_ppm'] else 'absent'}",
+        f"  hfr: {summary['hfr']['n_readings']} readings",
+        f"  steps: {summary['steps']['n_steps']} step experiments, "
+        f"{summary['steps']['n_samples']} response samples",
+        f"  cell: active area {summary['cell'].get('active_area_cm2')} cm2",
+    ]
+    lines += [f"  warning: {w}" for w in summary["warnings"]]
+    return "\n".join(lines)

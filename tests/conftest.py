@@ -1,0 +1,101 @@
+"""Shared pytest fixtures: a copy of the minimal raw-data folder and a helper to break it.
+
+``raw_dir`` is a fresh copy of ``tests/fixtures/raw_minimal`` in ``tmp_path``;
+``raw_edit`` edits that copy cell by cell, with lines counted as an editor shows them
+(header = line 1), e.g. ``raw_edit.set("runs.csv", 3, "T_K", "3230")``.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+FIXTURES = Path(__file__).parent / "fixtures"
+RAW_MINIMAL = FIXTURES / "raw_minimal"
+
+
+class RawEditor:
+    """Edit the CSV/YAML files of one raw-data folder (simple comma-separated text)."""
+
+    def __init__(self, folder: Path):
+        self.folder = Path(folder)
+
+    def path(self, name: str) -> Path:
+        return self.folder / name
+
+    def lines(self, name: str) -> list[str]:
+        return self.path(name).read_text().splitlines()
+
+    def _write_lines(self, name: str, lines: list[str]) -> None:
+        self.path(name).write_text("\n".join(lines) + "\n")
+
+    def header(self, name: str) -> list[str]:
+        return self.lines(name)[0].split(",")
+
+    def get(self, name: str, line: int, column: str) -> str:
+        """The cell of editor line ``line`` (header = 1) in ``column``."""
+        return self.lines(name)[line - 1].split(",")[self.header(name).index(column)]
+
+    def set(self, name: str, line: int, column: str, value) -> None:
+        """Replace one cell (editor line ``line``, header = 1)."""
+        lines = self.lines(name)
+        cells = lines[line - 1].split(",")
+        cells[self.header(name).index(column)] = str(value)
+        lines[line - 1] = ",".join(cells)
+        self._write_lines(name, lines)
+
+    def drop_column(self, name: str, column: str) -> None:
+        lines = self.lines(name)
+        i = self.header(name).index(column)
+        self._write_lines(
+            name, [",".join(c for k, c in enumerate(x.split(",")) if k != i) for x in lines]
+        )
+
+    def add_column(self, name: str, column: str, value="1") -> None:
+        lines = self.lines(name)
+        self._write_lines(name, [lines[0] + "," + column] + [x + f",{value}" for x in lines[1:]])
+
+    def delete_lines(self, name: str, *numbers: int) -> None:
+        drop = set(numbers)
+        self._write_lines(name, [x for k, x in enumerate(self.lines(name), 1) if k not in drop])
+
+    def insert_line(self, name: str, before: int, text: str) -> None:
+        lines = self.lines(name)
+        lines.insert(before - 1, text)
+        self._write_lines(name, lines)
+
+    def append_line(self, name: str, text: str) -> None:
+        self._write_lines(name, [*self.lines(name), text])
+
+    def write(self, name: str, text: str) -> None:
+        self.path(name).write_text(text)
+
+    def remove(self, name: str) -> None:
+        self.path(name).unlink()
+
+    def lines_of(self, name: str, column: str, value: str) -> list[int]:
+        """Editor line numbers whose ``column`` equals ``value``."""
+        i = self.header(name).index(column)
+        return [k for k, x in enumerate(self.lines(name), 1) if k > 1 and x.split(",")[i] == value]
+
+
+@pytest.fixture
+def raw_fixture_dir() -> Path:
+    """The pristine minimal raw-data folder (do not modify)."""
+    return RAW_MINIMAL
+
+
+@pytest.fixture
+def raw_dir(tmp_path) -> Path:
+    """A private copy of the minimal raw-data folder."""
+    target = tmp_path / "raw"
+    shutil.copytree(RAW_MINIMAL, target)
+    return target
+
+
+@pytest.fixture
+def raw_edit(raw_dir) -> RawEditor:
+    """Editor of the ``raw_dir`` copy."""
+    return RawEditor(raw_dir)

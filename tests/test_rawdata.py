@@ -1,0 +1,494 @@
+"""Raw-data validation (SPEC §3): the valid fixture loads, every bad input is named."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dmfcflow.rawdata import (
+    MAX_PROBLEMS_PER_FILE,
+    PHYSICAL_LIMITS,
+    PURPOSES,
+    RAW_FILES,
+    TABLES,
+    RawDataError,
+    format_summary,
+    limits_table,
+    load_raw,
+    summarize,
+)
+
+
+def expect_error(raw_dir) -> RawDataError:
+    with pytest.raises(RawDataError) as info:
+        load_raw(raw_dir)
+    return info.value
+
+
+def find(err: RawDataError, file, line=None, column=None, *fragments):
+    """The problems of ``err`` at file/line/column whose message has every fragment."""
+    hits = [
+        p
+        for p in err.problems
+        if p.file == file
+        and (line is None or p.line == line)
+        and (column is None or p.column == column)
+        and all(f in p.message for f in fragments)
+    ]
+    assert hits, f"no problem at {file} line {line} column {column} with {fragments}:\n{err}"
+    where = f"{file} line {line}" if line is not None else file
+    if column is not None:
+        where += f", column {column}"
+    assert where in str(err)
+    return hits
+
+
+# --- the valid fixture -------------------------------------------------------------
+
+
+def test_fixture_loads_with_contract_columns_and_types(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    for name, spec in TABLES.items():
+        frame = getattr(raw, name)
+        present = [c for c in spec.optional if c in frame.columns]
+        assert list(frame.columns) == [*spec.required, *present], name
+    assert list(raw.polarization.columns)[-1] == "co2_ppm"
+    assert raw.runs["seq"].dtype == np.int64
+    assert raw.runs["T_K"].dtype == np.float64
+    assert pd.api.types.is_string_dtype(raw.runs["run_id"])
+    assert len(raw.runs) == 9 and len(raw.polarization) == 54
+    assert raw.points_per_run() == {r: 6 for r in raw.runs["run_id"]}
+    assert raw.cell["active_area_cm2"] == pytest.approx(9.48)
+    # design run 2 keeps the paper's printed F_A = 125.5 (no snapping at validation)
+    d02 = raw.runs.set_index("run_id").loc["D02"]
+    assert d02["F_A_sccm"] == pytest.approx(125.5, abs=1e-12)
+    assert raw.steps.loc[0, "F_A_sccm_after"] == pytest.approx(140.8)
+    assert raw.step_response["t_s"].is_monotonic_increasing
+
+
+def test_summary_counts_checksums_and_is_deterministic(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    summary = summarize(raw)
+    assert summary["runs"]["per_purpose"] == {
+        "design": 4,
+        "degradation": 2,
+        "validation": 1,
+        "reference": 2,
+    }
+    assert summary["polarization"]["points_per_run"]["G02"] == 6
+    assert summary["polarization"]["runs_with_ocv"] == 9
+    assert summary["steps"]["stepped_parameters"] == {"S1": ["F_A_sccm"]}
+    assert summary["steps"]["samples_per_step"] == {"S1": 16}
+    assert set(summary["files"]) == set(RAW_FILES)
+    for name in RAW_FILES:
+        digest = hashlib.sha256((raw_fixture_dir / name).read_bytes()).hexdigest()
+        assert summary["files"][name]["sha256"] == digest
+    assert summary["files"]["polarization.csv"]["rows"] == 54
+    assert summary["warnings"] == []
+    again = summarize(load_raw(raw_fixture_dir))
+    assert json.dumps(summary, sort_keys=True) == json.dumps(again, sort_keys=True)
+    text = format_summary(summary)
+    assert "9 (4 design, 2 degradation, 1 validation, 2 reference)" in text
+
+
+def test_limits_table_lists_every_limit():
+    table = limits_table()
+    for name, lim in PHYSICAL_LIMITS.items():
+        assert f"| `{name}` | {lim.describe()} |" in table
+    assert PHYSICAL_LIMITS["T_K"].describe() == "[273, 373] K"
+    assert PHYSICAL_LIMITS["C_M_mol_L"].describe() == "(0, 5] mol/L"
+
+
+def test_optional_columns_may_be_absent(raw_dir, raw_edit):
+    raw_edit.drop_column("polarization.csv", "co2_ppm")
+    raw_edit.drop_column("hfr.csv", "t_h")
+    raw = load_raw(raw_dir)
+    assert "co2_ppm" not in raw.polarization.columns
+    assert list(raw.hfr.columns) == ["T_K", "asr_ohm_cm2"]
+    assert any("co2_ppm" in w for w in summarize(raw)["warnings"])
+
+
+def test_real_high_current_density_and_small_negative_voltage_pass(raw_dir, raw_edit):
+    # the paper's second stack ran to 2.5 A/cm2; noise may dip slightly below 0 V
+    raw_edit.set("polarization.csv", 7, "j_A_cm2", "2.5")
+    raw_edit.set("polarization.csv", 7, "V_V", "-0.03")
+    raw = load_raw(raw_dir)
+    assert raw.polarization["j_A_cm2"].max() == pytest.approx(2.5)
+    assert raw.polarization["V_V"].min() == pytest.approx(-0.03)
+
+
+def test_whitespace_blank_lines_and_bom_are_tolerated(raw_dir, raw_edit):
+    text = raw_edit.path("runs.csv").read_text().replace(",", " , ")
+    raw_edit.write("runs.csv", "\ufeff" + text + "\n\n")
+    raw = load_raw(raw_dir)
+    assert list(raw.runs["run_id"])[:2] == ["G01", "D01"]
+
+
+def test_warnings_for_missing_purpose_and_ocv(raw_dir, raw_edit):
+    for line in sorted(raw_edit.lines_of("polarization.csv", "run_id", "V1"), reverse=True):
+        raw_edit.delete_lines("polarization.csv", line)
+    raw_edit.delete_lines("runs.csv", raw_edit.lines_of("runs.csv", "run_id", "V1")[0])
+    raw_edit.delete_lines(
+        "polarization.csv", raw_edit.lines_of("polarization.csv", "run_id", "D01")[0]
+    )
+    warnings = summarize(load_raw(raw_dir))["warnings"]
+    assert "runs.csv: no runs of purpose 'validation'" in warnings
+    assert any("without an open-circuit (j = 0) point: D01" in w for w in warnings)
+
+
+# --- each bad input of SPEC §3 -------------------------------------------------------
+
+
+def test_missing_column(raw_dir, raw_edit):
+    raw_edit.drop_column("runs.csv", "F_M_ccm")
+    err = expect_error(raw_dir)
+    (p,) = find(err, "runs.csv", 1, None, "missing column(s) F_M_ccm", "expected columns run_id")
+    assert "F_A_sccm" in p.message
+
+
+def test_extra_column(raw_dir, raw_edit):
+    raw_edit.add_column("polarization.csv", "V_mV", "300")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 1, "V_mV", "unexpected column 'V_mV'", "(optional: co2_ppm)")
+
+
+def test_duplicate_header_column(raw_dir, raw_edit):
+    raw_edit.add_column("hfr.csv", "T_K", "323")
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", 1, "T_K", "appears 2 times")
+
+
+def test_non_numeric_cell(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 4, "T_K", "hot")
+    err = expect_error(raw_dir)
+    find(err, "runs.csv", 4, "T_K", "non-numeric value 'hot'", "expected a number in K")
+
+
+def test_decimal_comma_is_explained(raw_dir, raw_edit):
+    raw_edit.write("hfr.csv", 'T_K,asr_ohm_cm2,t_h\n323,"0,25",1\n')
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", 2, "asr_ohm_cm2", "'0,25'", "decimal comma")
+
+
+@pytest.mark.parametrize("marker", ["NaN", "nan", "NA"])
+def test_nan_cell(raw_dir, raw_edit, marker):
+    raw_edit.set("polarization.csv", 9, "V_V", marker)
+    err = expect_error(raw_dir)
+    find(
+        err,
+        "polarization.csv",
+        9,
+        "V_V",
+        f"NaN/missing marker {marker!r}",
+        "expected a number in V",
+    )
+
+
+def test_empty_cell(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 5, "run_id", "")
+    raw_edit.set("polarization.csv", 12, "t_h", "")
+    err = expect_error(raw_dir)
+    find(err, "runs.csv", 5, "run_id", "missing value (empty cell)", "expected an identifier")
+    find(err, "polarization.csv", 12, "t_h", "missing value (empty cell)", "expected a number in h")
+
+
+def test_infinite_value(raw_dir, raw_edit):
+    raw_edit.set("step_response.csv", 3, "V_V", "inf")
+    err = expect_error(raw_dir)
+    find(err, "step_response.csv", 3, "V_V", "infinite value 'inf'")
+
+
+def test_ragged_row(raw_dir, raw_edit):
+    raw_edit.append_line("hfr.csv", "323,0.3")
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", 7, None, "has 2 fields, expected 3")
+
+
+def test_duplicated_run_id(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 6, "run_id", "D01")
+    err = expect_error(raw_dir)
+    find(err, "runs.csv", 6, "run_id", "duplicate run id 'D01' (first on line 3)")
+
+
+def test_duplicated_seq(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 4, "seq", "2")
+    err = expect_error(raw_dir)
+    find(err, "runs.csv", 4, "seq", "duplicate seq 2 (first on line 3)", "must be unique")
+
+
+def test_non_integer_seq(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 4, "seq", "2.5")
+    err = expect_error(raw_dir)
+    find(err, "runs.csv", 4, "seq", "'2.5' is not an integer")
+
+
+def test_point_of_unknown_run(raw_dir, raw_edit):
+    raw_edit.set("polarization.csv", 20, "run_id", "D99")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 20, "run_id", "unknown run 'D99'", "not in runs.csv")
+
+
+def test_bad_purpose(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 3, "purpose", "desing")
+    err = expect_error(raw_dir)
+    (p,) = find(err, "runs.csv", 3, "purpose", "purpose 'desing' is not one of")
+    assert all(purpose in p.message for purpose in PURPOSES)
+
+
+@pytest.mark.parametrize(
+    ("file", "line", "column", "value", "expected"),
+    [
+        ("runs.csv", 2, "T_K", "400", "[273, 373] K"),
+        ("runs.csv", 2, "C_M_mol_L", "0", "(0, 5] mol/L"),
+        ("runs.csv", 2, "C_M_mol_L", "8", "(0, 5] mol/L"),
+        ("runs.csv", 3, "F_M_ccm", "0", "(0, 100] cm3/min"),
+        ("runs.csv", 3, "F_A_sccm", "-81.2", "(0, 5000] sccm"),
+        ("runs.csv", 3, "start_h", "-1", "[0, 100000] h"),
+        ("polarization.csv", 5, "co2_ppm", "-5", "[0, 1e+06] ppm"),
+        ("polarization.csv", 5, "V_V", "1.5", "[-0.05, 1.3] V"),
+        ("hfr.csv", 3, "asr_ohm_cm2", "0", "(0, 10] ohm cm2"),
+        ("steps.csv", 2, "C_M_mol_L_after", "0", "(0, 5] mol/L"),
+        ("step_response.csv", 4, "F_A_sccm", "0", "(0, 5000] sccm"),
+    ],
+)
+def test_value_outside_physical_range(raw_dir, raw_edit, file, line, column, value, expected):
+    raw_edit.set(file, line, column, value)
+    err = expect_error(raw_dir)
+    find(
+        err,
+        file,
+        line,
+        column,
+        f"value {value} is outside the physical range; expected {column} in {expected}",
+    )
+
+
+def test_temperature_in_celsius_is_explained(raw_dir, raw_edit):
+    raw_edit.set("hfr.csv", 2, "T_K", "50")
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", 2, "T_K", "[273, 373] K", "degrees Celsius")
+
+
+def test_current_density_in_mA_per_cm2(raw_dir, raw_edit):
+    for line in range(8, 14):  # run D01 written in mA/cm2
+        value = float(raw_edit.get("polarization.csv", line, "j_A_cm2"))
+        raw_edit.set("polarization.csv", line, "j_A_cm2", f"{1000 * value:g}")
+    err = expect_error(raw_dir)
+    for line in (10, 11, 12, 13):  # j >= 20 mA/cm2 -> value >> 5
+        find(err, "polarization.csv", line, "j_A_cm2", "looks like mA/cm2", "[0, 5] A/cm2")
+    # 10 mA/cm2 -> "10" is > 5 as well; 0 stays valid
+    assert not [p for p in err.problems if p.line == 8]
+
+
+def test_negative_voltage_beyond_noise(raw_dir, raw_edit):
+    raw_edit.set("polarization.csv", 13, "V_V", "-0.2")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 13, "V_V", "[-0.05, 1.3] V", "negative beyond measurement noise")
+
+
+def test_negative_current_density(raw_dir, raw_edit):
+    raw_edit.set("polarization.csv", 13, "j_A_cm2", "-0.01")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 13, "j_A_cm2", "[0, 5] A/cm2")
+
+
+def test_run_with_fewer_than_three_points(raw_dir, raw_edit):
+    lines = raw_edit.lines_of("polarization.csv", "run_id", "R1")
+    raw_edit.delete_lines("polarization.csv", *lines[2:])
+    err = expect_error(raw_dir)
+    (p,) = find(
+        err, "polarization.csv", None, "run_id", "run 'R1' (runs.csv line 5) has 2 point(s)"
+    )
+    assert f"lines {lines[0]}, {lines[1]}" in p.message
+    assert "expected at least 3 points per run" in p.message
+
+
+def test_run_without_points(raw_dir, raw_edit):
+    raw_edit.append_line("runs.csv", "D05,design,10,13.5,323,1,4,93.6")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", None, "run_id", "run 'D05' (runs.csv line 11) has 0 point(s)")
+
+
+def test_point_before_run_start(raw_dir, raw_edit):
+    raw_edit.set("polarization.csv", 14, "t_h", "1.0")  # D02 starts at 3 h
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 14, "t_h", "before the start of run 'D02'", "runs.csv line 4")
+
+
+@pytest.mark.parametrize("name", [t.filename for t in TABLES.values()])
+def test_empty_file(raw_dir, raw_edit, name):
+    raw_edit.write(name, "")
+    err = expect_error(raw_dir)
+    find(err, name, None, None, "the file is empty", "expected a header line with columns")
+
+
+def test_header_only_file(raw_dir, raw_edit):
+    raw_edit.write("hfr.csv", "T_K,asr_ohm_cm2,t_h\n")
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", None, None, "has a header but no data rows")
+
+
+@pytest.mark.parametrize("name", RAW_FILES)
+def test_missing_file(raw_dir, raw_edit, name):
+    raw_edit.remove(name)
+    err = expect_error(raw_dir)
+    find(err, name, None, None, "file not found", "expected")
+
+
+def test_raw_dir_not_a_directory(tmp_path):
+    err = expect_error(tmp_path / "nowhere")
+    assert "not a directory" in str(err)
+
+
+def test_cell_yaml_without_active_area(raw_dir, raw_edit):
+    text = raw_edit.path("cell.yaml").read_text().replace("active_area_cm2: 9.48\n", "")
+    raw_edit.write("cell.yaml", text)
+    err = expect_error(raw_dir)
+    find(err, "cell.yaml", None, "active_area_cm2", "missing key 'active_area_cm2'", "cm2")
+
+
+@pytest.mark.parametrize(
+    ("value", "fragment"), [("big", "expected a number"), ("-9.5", "(0, 10000] cm2")]
+)
+def test_cell_yaml_bad_active_area(raw_dir, raw_edit, value, fragment):
+    text = raw_edit.path("cell.yaml").read_text().replace("9.48", value)
+    raw_edit.write("cell.yaml", text)
+    err = expect_error(raw_dir)
+    find(err, "cell.yaml", None, "active_area_cm2", fragment)
+
+
+def test_cell_yaml_syntax_error_names_line(raw_dir, raw_edit):
+    raw_edit.write("cell.yaml", "active_area_cm2: 9.48\nmembrane: [Nafion\n")
+    err = expect_error(raw_dir)
+    (p,) = find(err, "cell.yaml", None, None, "not valid YAML")
+    assert p.line is not None and p.line >= 2
+
+
+def test_cell_yaml_not_a_mapping(raw_dir, raw_edit):
+    raw_edit.write("cell.yaml", "- 9.48\n")
+    err = expect_error(raw_dir)
+    find(err, "cell.yaml", None, None, "expected a YAML mapping", "list")
+
+
+def test_step_response_of_unknown_step(raw_dir, raw_edit):
+    raw_edit.set("step_response.csv", 6, "step_id", "S9")
+    err = expect_error(raw_dir)
+    find(err, "step_response.csv", 6, "step_id", "unknown step 'S9'", "not in steps.csv")
+
+
+def test_step_without_samples(raw_dir, raw_edit):
+    raw_edit.append_line("steps.csv", "S2,5,323,323,1,1,4.5,5.5,81.2,81.2")
+    err = expect_error(raw_dir)
+    find(err, "step_response.csv", None, "step_id", "step 'S2' (steps.csv line 3) has 0 sample(s)")
+
+
+@pytest.mark.parametrize(
+    "column", ["T_K_before", "C_M_mol_L_after", "F_M_ccm_before", "F_A_sccm_after"]
+)
+def test_steps_missing_before_after_column(raw_dir, raw_edit, column):
+    raw_edit.drop_column("steps.csv", column)
+    err = expect_error(raw_dir)
+    find(err, "steps.csv", 1, None, f"missing column(s) {column}")
+
+
+def test_duplicated_step_id(raw_dir, raw_edit):
+    raw_edit.append_line("steps.csv", raw_edit.lines("steps.csv")[1])
+    err = expect_error(raw_dir)
+    find(err, "steps.csv", 3, "step_id", "duplicate step id 'S1' (first on line 2)")
+
+
+def test_commanded_values_must_match_steps(raw_dir, raw_edit):
+    raw_edit.set("step_response.csv", 12, "F_A_sccm", "125.2")  # t_s = 20 s, after the step
+    raw_edit.set("step_response.csv", 2, "T_K", "333")  # t_s = 0 s, before the step
+    err = expect_error(raw_dir)
+    find(err, "step_response.csv", 12, "F_A_sccm", "differs from F_A_sccm_after 140.8")
+    find(err, "step_response.csv", 2, "T_K", "differs from T_K_before 323")
+
+
+def test_step_samples_must_be_in_time_order(raw_dir, raw_edit):
+    raw_edit.set("step_response.csv", 5, "t_s", "1")
+    err = expect_error(raw_dir)
+    find(err, "step_response.csv", 5, "t_s", "t_s 1 of step 'S1' does not increase", "line 4")
+
+
+# --- reporting ----------------------------------------------------------------------
+
+
+def test_all_problems_of_all_files_reported_at_once(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 2, "T_K", "500")
+    raw_edit.set("runs.csv", 7, "purpose", "other")
+    raw_edit.set("polarization.csv", 3, "V_V", "x")
+    raw_edit.set("hfr.csv", 4, "asr_ohm_cm2", "-1")
+    err = expect_error(raw_dir)
+    assert str(err).startswith(f"invalid raw data in {raw_dir}: 4 problems")
+    find(err, "runs.csv", 2, "T_K")
+    find(err, "runs.csv", 7, "purpose")
+    find(err, "polarization.csv", 3, "V_V")
+    find(err, "hfr.csv", 4, "asr_ohm_cm2")
+    # problems are listed in file order, then by line
+    files = [p.file for p in err.problems]
+    assert files == ["runs.csv", "runs.csv", "polarization.csv", "hfr.csv"]
+
+
+def test_problem_list_is_capped_per_file(raw_dir, raw_edit):
+    for line in range(2, 42):
+        raw_edit.set("polarization.csv", line, "V_V", "bad")
+    err = expect_error(raw_dir)
+    assert len(err.problems) == MAX_PROBLEMS_PER_FILE
+    assert err.omitted == {"polarization.csv": 40 - MAX_PROBLEMS_PER_FILE}
+    assert str(err).startswith(f"invalid raw data in {raw_dir}: 40 problems")
+    assert f"polarization.csv: {40 - MAX_PROBLEMS_PER_FILE} more problem(s) not shown" in str(err)
+
+
+def test_line_numbers_count_blank_lines(raw_dir, raw_edit):
+    raw_edit.insert_line("hfr.csv", 3, "")
+    raw_edit.set("hfr.csv", 5, "T_K", "x")  # editor line 5 after the blank line 3
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", 5, "T_K", "non-numeric value 'x'")
+
+
+def test_error_is_a_value_error(raw_dir, raw_edit):
+    raw_edit.remove("hfr.csv")
+    with pytest.raises(ValueError, match=r"hfr\.csv: file not found"):
+        load_raw(raw_dir)
+
+
+def test_runs_must_start_in_seq_order(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 6, "start_h", "2")  # D03, seq 5, before R1 (seq 4, 4.5 h)
+    raw_edit.set("polarization.csv", 26, "t_h", "2.1")  # keep D03's points after its start
+    err = expect_error(raw_dir)
+    (p,) = find(err, "runs.csv", 6, "start_h", "start_h 2 of run 'D03' (seq 5)")
+    assert "previous run 'R1' (seq 4, line 5)" in p.message
+    assert len(err.problems) == 1
+
+
+def test_error_survives_pickling(raw_dir, raw_edit):
+    import pickle
+
+    raw_edit.set("runs.csv", 2, "T_K", "500")
+    err = expect_error(raw_dir)
+    copy = pickle.loads(pickle.dumps(err))
+    assert str(copy) == str(err) and copy.problems == err.problems
+
+
+def test_shipped_raw_data_is_valid():
+    shipped = Path(__file__).resolve().parents[1] / "data" / "raw"
+    if not (shipped / "runs.csv").is_file():
+        pytest.skip("data/raw has not been generated")
+    raw = load_raw(shipped)
+    summary = summarize(raw)
+    assert summary["runs"]["per_purpose"] == {
+        "design": 45,
+        "degradation": 20,
+        "validation": 3,
+        "reference": 2,
+    }
+    runs = raw.runs.set_index("run_id")
+    assert runs.loc["D02", "F_A_sccm"] == pytest.approx(125.5, abs=1e-12)  # as printed
+    assert min(summary["polarization"]["points_per_run"].values()) >= 3
+    assert summary["warnings"] == []

@@ -1,0 +1,23 @@
+# Stage 2: validate the raw data (SPEC §3). Every rule that reads raw data lists
+# VALIDATED as an input, so nothing downstream runs on invalid data. The marker is
+# written only after every check passed.
+
+
+rule validate_raw_data:
+    input:
+        raw_files(),
+    output:
+        VALIDATED,
+    log:
+        "logs/validate/validate_raw_data.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        # the folder of the inputs (config raw_dir), derived from them so that the
+        # rule also works without a shared file system
+        raw_dir=lambda wildcards, input: str(Path(input[0]).parent),
+    script:
+        "../scripts/validate_raw.py"
+
+
+STAGE_TARGETS["validate"] = [VALIDATED]
