@@ -1,0 +1,331 @@
+"""Energy conversion efficiency of a DMFC (paper section 5.2, after Casalegno et al. 2011).
+
+``eta = V j / (LHV (N_cons + N_cross))`` with ``N_cons = j / (6 F)`` the methanol
+consumed by the current and ``N_cross`` the methanol crossing the membrane, both in
+mol/(s cm2); V in V, j in A/cm2, LHV in J/mol, so eta is dimensionless (a fraction).
+Equivalently ``eta = (V / V_LHV) * N_cons / (N_cons + N_cross)``: voltage efficiency
+times fuel utilisation, with ``V_LHV = LHV / (6 F)`` = 1.102 V for 638 kJ/mol.
+
+Crossover comes either from the fitted crossover sub-model (any object with
+``flux_mol_s_cm2(j_A_cm2, T_K, C_M_mol_L)`` or a callable with that signature) or, for a
+measured efficiency, from the cathode-exhaust CO2: every methanol molecule that
+crosses the membrane is oxidised at the cathode to one CO2 molecule, which leaves with
+the cathode air (anode CO2 leaves with the anode effluent and is not counted).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .constants import (
+    ELECTRONS_PER_METHANOL,
+    FARADAY_C_MOL,
+    LHV_METHANOL_LIQUID_KJ_MOL,
+    voltage_equivalent_V,
+)
+from .crossover import flux_from_co2
+
+OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+CURVE_COLUMNS = ("strategy", "algorithm", "j_A_cm2", "V_V", "T_K", "C_M_mol_L")
+
+
+class EfficiencyError(ValueError):
+    """Input the efficiency analysis cannot use; the message names table and column."""
+
+
+def consumed_flux_mol_s_cm2(j_A_cm2):
+    """Methanol consumed by the cell current, N_cons = j / (6 F), mol/(s cm2)."""
+    return np.asarray(j_A_cm2, dtype=float) / (ELECTRONS_PER_METHANOL * FARADAY_C_MOL)
+
+
+def energy_efficiency(V_V, j_A_cm2, N_cross_mol_s_cm2, LHV_kJ_mol=LHV_METHANOL_LIQUID_KJ_MOL):
+    """eta = V j / (LHV (j/(6F) + N_cross)), dimensionless, broadcast over the arguments.
+
+    NaN where V, j or N_cross is NaN, where j < 0 or N_cross < 0, and where no methanol is
+    used at all (j = 0 and N_cross = 0); 0 at open circuit with crossover.
+    """
+    if not np.isfinite(LHV_kJ_mol) or LHV_kJ_mol <= 0:
+        raise EfficiencyError(f"efficiency.LHV_kJ_mol must be a positive number, got {LHV_kJ_mol}")
+    V = np.asarray(V_V, dtype=float)
+    j = np.asarray(j_A_cm2, dtype=float)
+    N_cross = np.asarray(N_cross_mol_s_cm2, dtype=float)
+    fuel = consumed_flux_mol_s_cm2(j) + N_cross
+    valid = (j >= 0) & (N_cross >= 0) & (fuel > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eta = V * j / (LHV_kJ_mol * 1e3 * fuel)
+    return np.where(valid, eta, np.nan)
+
+
+def crossover_from_co2_mol_s_cm2(co2_ppm, F_A_sccm, active_area_cm2, j_A_cm2=0.0):
+    """Methanol crossover flux from the cathode-exhaust CO2 mole fraction, mol/(s cm2).
+
+    One CO2 per crossed methanol (oxidised at the cathode). To first order
+    ``N_cross = y F_A / (60 V_m) / A`` with ``y = co2_ppm 1e-6``, the air feed in mol/s
+    (sccm at 0 degC, 1 atm: V_m = 22414 cm3/mol) and the active area A. The dry exhaust
+    flow is the air feed minus the O2 used (1.5 O2 per methanol oxidised, at the anode
+    via the current or at the cathode after crossover) plus the CO2, so exactly::
+
+        N_cross = y (n_air / A - 1.5 N_cons) / (1 + y / 2),   N_cons = j / (6 F)
+
+    This is the conversion of the crossover fit (``crossover.flux_from_co2``, called
+    here so that fit and analysis share one definition) and the virtual bench's
+    balance; the correction to first order is a few per cent at 0.06 A/cm2 and 81 sccm.
+    """
+    area = float(active_area_cm2)
+    if not np.isfinite(area) or area <= 0:
+        raise EfficiencyError(f"active_area_cm2 must be a positive number, got {active_area_cm2}")
+    return np.asarray(flux_from_co2(co2_ppm, F_A_sccm, j_A_cm2, area), dtype=float)
+
+
+def _flux_function(crossover):
+    method = getattr(crossover, "flux_mol_s_cm2", None)
+    if callable(method):
+        return method
+    if callable(crossover):
+        return crossover
+    raise TypeError("crossover must have flux_mol_s_cm2(j, T, C) or be such a callable")
+
+
+def _require(frame: pd.DataFrame, columns, table: str) -> None:
+    missing = [c for c in columns if c not in frame.columns]
+    if missing:
+        raise EfficiencyError(
+            f"{table}: missing column(s) {missing}; expected at least {list(columns)}"
+        )
+
+
+def efficiency_along_curves(
+    curves: pd.DataFrame, crossover, LHV_kJ_mol=LHV_METHANOL_LIQUID_KJ_MOL, table="curves.csv"
+) -> pd.DataFrame:
+    """Add N_cons, N_cross (model), voltage efficiency, fuel utilisation and eta to curves.
+
+    ``curves`` has one row per (strategy, algorithm, j) with the voltage ``V_V`` and the
+    operating point in force (interface of ``results/strategy/{scenario}/curves.csv``).
+    """
+    _require(curves, CURVE_COLUMNS, table)
+    out = curves.copy()
+    j = out["j_A_cm2"].to_numpy(dtype=float)
+    flux = _flux_function(crossover)
+    N_cross = np.asarray(
+        flux(j, out["T_K"].to_numpy(dtype=float), out["C_M_mol_L"].to_numpy(dtype=float)),
+        dtype=float,
+    )
+    N_cons = consumed_flux_mol_s_cm2(j)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        utilisation = np.where(N_cons + N_cross > 0, N_cons / (N_cons + N_cross), np.nan)
+    out["N_cons_mol_s_cm2"] = N_cons
+    out["N_cross_mol_s_cm2"] = N_cross
+    out["voltage_efficiency"] = out["V_V"].to_numpy(dtype=float) / voltage_equivalent_V(LHV_kJ_mol)
+    out["fuel_utilisation"] = utilisation
+    out["eta"] = energy_efficiency(out["V_V"].to_numpy(dtype=float), j, N_cross, LHV_kJ_mol)
+    return out
+
+
+def mean_over_current(j_A_cm2, values) -> float:
+    """Current-density average of ``values`` over the finite points, 1/(j1-j0) int v dj.
+
+    Points are taken in the given order after a stable sort on j, so a switch point that
+    appears twice (before and after an adjustment) contributes a zero-width step. With a
+    single finite point its value is returned; with none, NaN.
+    """
+    j = np.asarray(j_A_cm2, dtype=float)
+    v = np.asarray(values, dtype=float)
+    keep = np.isfinite(j) & np.isfinite(v)
+    j, v = j[keep], v[keep]
+    if j.size == 0:
+        return float("nan")
+    order = np.argsort(j, kind="stable")
+    j, v = j[order], v[order]
+    width = j[-1] - j[0]
+    if width <= 0:
+        return float(np.mean(v))
+    return float(np.trapezoid(v, j) / width)
+
+
+def efficiency_summary(frame: pd.DataFrame) -> list[dict]:
+    """Per (strategy, algorithm): current-averaged mean eta, range, ends and NaN count."""
+    _require(frame, ("strategy", "algorithm", "j_A_cm2", "eta"), "efficiency table")
+    rows = []
+    for (strategy, algorithm), group in frame.groupby(["strategy", "algorithm"], sort=False):
+        j = group["j_A_cm2"].to_numpy(dtype=float)
+        eta = group["eta"].to_numpy(dtype=float)
+        finite = np.isfinite(eta)
+        first = int(np.argmin(j))
+        last = len(j) - 1 - int(np.argmax(j[::-1]))
+        rows.append(
+            {
+                "strategy": str(strategy),
+                "algorithm": str(algorithm),
+                "mean_eta": mean_over_current(j, eta),
+                "min_eta": float(np.min(eta[finite])) if finite.any() else float("nan"),
+                "max_eta": float(np.max(eta[finite])) if finite.any() else float("nan"),
+                "eta_at_j_min": float(eta[first]),
+                "eta_at_j_max": float(eta[last]),
+                "j_min_A_cm2": float(np.min(j)),
+                "j_max_A_cm2": float(np.max(j)),
+                "n_points": int(len(j)),
+                "n_undefined": int((~finite).sum()),
+            }
+        )
+    return rows
+
+
+def adaptive_gain(summary: list[dict]) -> dict[str, float]:
+    """Mean eta of the adaptive minus the regular strategy, per algorithm."""
+    by_key = {(r["strategy"], r["algorithm"]): r["mean_eta"] for r in summary}
+    gains = {}
+    for (strategy, algorithm), value in by_key.items():
+        if strategy == "adaptive" and ("regular", algorithm) in by_key:
+            gains[algorithm] = value - by_key[("regular", algorithm)]
+    return dict(sorted(gains.items()))
+
+
+def measured_efficiency(
+    runs: pd.DataFrame,
+    polarization: pd.DataFrame,
+    active_area_cm2: float,
+    purposes=("validation",),
+    LHV_kJ_mol=LHV_METHANOL_LIQUID_KJ_MOL,
+) -> pd.DataFrame:
+    """Efficiency of measured I-V points with crossover from their cathode CO2 (j > 0).
+
+    ``runs`` (runs.csv) gives each run's operating point and purpose, ``polarization``
+    (polarization.csv) the points with ``co2_ppm``. Returns one row per point of the
+    runs of the given purposes, with ``N_cross_meas_mol_s_cm2`` and ``eta_meas``.
+    """
+    _require(runs, ("run_id", "purpose", *OPERATING_POINT), "runs.csv")
+    _require(polarization, ("run_id", "j_A_cm2", "V_V"), "polarization.csv")
+    if "co2_ppm" not in polarization.columns:
+        raise EfficiencyError(
+            "polarization.csv: column 'co2_ppm' is needed for the measured efficiency "
+            "(cathode-exhaust CO2, ppm) but is absent"
+        )
+    chosen = runs[runs["purpose"].isin(list(purposes))]
+    if chosen.empty:
+        raise EfficiencyError(
+            f"runs.csv: no run of purpose {list(purposes)} (column 'purpose') for the "
+            "measured efficiency"
+        )
+    cols = ["run_id", "purpose", *OPERATING_POINT]
+    pol = polarization.assign(_line=np.arange(len(polarization)) + 2)  # header is line 1
+    points = pol.merge(chosen[cols], on="run_id", how="inner", validate="many_to_one")
+    points = points[points["j_A_cm2"] > 0].copy()
+    missing = points["co2_ppm"].isna()
+    if missing.any():
+        bad = points[missing].iloc[0]
+        raise EfficiencyError(
+            f"polarization.csv: line {bad['_line']} (run {bad['run_id']!r}) has no "
+            "'co2_ppm' value; the measured efficiency needs CO2 at every point with j > 0"
+        )
+    points = points.drop(columns="_line")
+    points["N_cons_mol_s_cm2"] = consumed_flux_mol_s_cm2(points["j_A_cm2"])
+    points["N_cross_meas_mol_s_cm2"] = crossover_from_co2_mol_s_cm2(
+        points["co2_ppm"], points["F_A_sccm"], active_area_cm2, points["j_A_cm2"]
+    )
+    points["eta_meas"] = energy_efficiency(
+        points["V_V"], points["j_A_cm2"], points["N_cross_meas_mol_s_cm2"], LHV_kJ_mol
+    )
+    sort = [c for c in ("run_id", "t_h", "j_A_cm2") if c in points.columns]
+    return points.sort_values(sort, kind="stable").reset_index(drop=True)
+
+
+def add_model_efficiency(
+    points: pd.DataFrame, voltage, crossover, LHV_kJ_mol=LHV_METHANOL_LIQUID_KJ_MOL
+) -> pd.DataFrame:
+    """Add the model's V, crossover and eta at each measured point, and eta differences.
+
+    ``voltage(j, T, C, F_M, F_A)`` is the I-V model (e.g. ``model.cell_voltage`` with the
+    active coefficients bound); ``crossover`` the fitted crossover sub-model.
+    """
+    out = points.copy()
+    j = out["j_A_cm2"].to_numpy(dtype=float)
+    x = [out[c].to_numpy(dtype=float) for c in OPERATING_POINT]
+    out["V_model_V"] = np.asarray(voltage(j, *x), dtype=float)
+    out["N_cross_model_mol_s_cm2"] = np.asarray(_flux_function(crossover)(j, x[0], x[1]))
+    out["eta_model"] = energy_efficiency(
+        out["V_model_V"], j, out["N_cross_model_mol_s_cm2"], LHV_kJ_mol
+    )
+    out["eta_model_minus_meas"] = out["eta_model"] - out["eta_meas"]
+    return out
+
+
+def validation_summary(points: pd.DataFrame) -> list[dict]:
+    """Per run: current-averaged measured and model eta, and RMS of their difference."""
+    rows = []
+    for run_id, group in points.groupby("run_id", sort=True):
+        diff = group["eta_model_minus_meas"].to_numpy(dtype=float)
+        diff = diff[np.isfinite(diff)]
+        rows.append(
+            {
+                "run_id": str(run_id),
+                "n_points": int(len(group)),
+                "mean_eta_meas": mean_over_current(group["j_A_cm2"], group["eta_meas"]),
+                "mean_eta_model": mean_over_current(group["j_A_cm2"], group["eta_model"]),
+                "rms_eta_diff": float(np.sqrt(np.mean(diff**2))) if diff.size else float("nan"),
+                "max_abs_eta_diff": float(np.max(np.abs(diff))) if diff.size else float("nan"),
+            }
+        )
+    return rows
+
+
+def _curve_label(strategy: str, algorithm: str) -> str:
+    return strategy if algorithm in ("none", "", None) else f"{strategy} ({algorithm})"
+
+
+def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str = "") -> None:
+    """eta(j) of every curve (paper Fig. 9 bottom) and the mean eta per curve."""
+    from .plotting import plt, savefig
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8), width_ratios=[3, 2])
+    colours = {"regular": "C0", "adaptive": "C1"}
+    algo_styles = ["-", "-.", ":"]
+    case_styles = ["--", ":", "-."]
+    algorithms = list(dict.fromkeys(a for a in table["algorithm"] if a != "none"))
+    n_case = 0
+    for (strategy, algorithm), group in table.groupby(["strategy", "algorithm"], sort=False):
+        if strategy in colours:
+            style = dict(
+                color=colours[strategy],
+                ls=algo_styles[algorithms.index(algorithm) % 3],
+                marker="o" if strategy == "adaptive" else "",
+                ms=2.5,
+            )
+        else:
+            style = dict(color="0.45", ls=case_styles[n_case % 3], lw=1.1)
+            n_case += 1
+        ax.plot(
+            group["j_A_cm2"], 100 * group["eta"], label=_curve_label(strategy, algorithm), **style
+        )
+    ax.set(xlabel="j (A/cm²)", ylabel="η (%)", title=title or "Energy conversion efficiency")
+    ax.legend(fontsize=7)
+    labels = [_curve_label(r["strategy"], r["algorithm"]) for r in summary]
+    means = [100 * r["mean_eta"] if r["mean_eta"] is not None else np.nan for r in summary]
+    bars = bx.barh(labels[::-1], means[::-1], color="C0")
+    bx.bar_label(bars, fmt="%.2f", fontsize=7, padding=2)
+    bx.set(xlabel="mean η over j (%)", title="Mean efficiency")
+    fig.tight_layout()
+    savefig(fig, path)
+
+
+def plot_validation(points: pd.DataFrame, path) -> None:
+    """Measured (CO2-based) vs model efficiency of the validation runs."""
+    from .plotting import plt, savefig
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
+    for i, (run_id, group) in enumerate(points.groupby("run_id", sort=True)):
+        color = f"C{i % 7}"
+        g = group.sort_values("j_A_cm2", kind="stable")
+        ax.plot(g["j_A_cm2"], 100 * g["eta_meas"], "o", color=color, ms=3, label=f"{run_id} CO₂")
+        ax.plot(g["j_A_cm2"], 100 * g["eta_model"], "-", color=color, label=f"{run_id} model")
+        bx.plot(g["j_A_cm2"], 1e9 * g["N_cross_meas_mol_s_cm2"], "o", color=color, ms=3)
+        bx.plot(g["j_A_cm2"], 1e9 * g["N_cross_model_mol_s_cm2"], "-", color=color)
+    ax.set(xlabel="j (A/cm²)", ylabel="η (%)", title="Efficiency: measured (dots) vs model")
+    ax.legend(fontsize=7, ncols=2)
+    bx.set(
+        xlabel="j (A/cm²)",
+        ylabel="N_cross (nmol s⁻¹ cm⁻²)",
+        title="Crossover: cathode CO₂ (dots) vs sub-model",
+    )
+    fig.tight_layout()
+    savefig(fig, path)

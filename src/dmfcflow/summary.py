@@ -1,0 +1,303 @@
+"""The headline numbers of a run (``results/summary.json``) and the paper comparison.
+
+Everything here reads artifacts the stages wrote; nothing is recomputed. The layout
+is documented in ``workflow/schemas/summary.schema.yaml`` and the README.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import __version__
+
+OP_KEYS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+
+
+def _json(path) -> dict:
+    return json.loads(Path(path).read_text())
+
+
+def _num(value):
+    if value is None:
+        return None
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
+def _by_scenario(paths, name: str) -> dict[str, Path]:
+    """Map scenario -> path for files laid out as ``.../{scenario}/name``."""
+    return {Path(p).parent.name: Path(p) for p in paths if Path(p).name == name}
+
+
+def _plant_range(plant: pd.DataFrame, strategy: str, algorithm: str) -> dict:
+    rows = plant[(plant["strategy"] == strategy) & (plant["algorithm"] == algorithm)]
+    dev = rows["deviation_plant_pct"].to_numpy(dtype=float)
+    limited = rows["plant_limited"].astype(bool).to_numpy() if len(rows) else np.array([])
+    if not len(dev):
+        return {"min": None, "max": None, "max_abs": None, "limited_points": 0}
+    finite = dev[np.isfinite(dev)]
+    return {
+        "min": _num(finite.min()) if finite.size else None,
+        "max": _num(finite.max()) if finite.size else None,
+        "max_abs": _num(np.abs(finite).max()) if finite.size else None,
+        "limited_points": int(limited.sum()),
+    }
+
+
+def _strategy_entry(result: dict, plant: pd.DataFrame, efficiency: dict) -> dict:
+    strategy, algorithm = result["strategy"], result["algorithm"]
+    if strategy == "regular":
+        sections = [
+            {
+                "j_start_A_cm2": result["j_min_A_cm2"],
+                "j_end_A_cm2": result["j_max_A_cm2"],
+                "operating_point": result.get("operating_point"),
+            }
+        ]
+        n_adjustments = 0
+    else:
+        sections = [
+            {k: s[k] for k in ("j_start_A_cm2", "j_end_A_cm2", "operating_point")}
+            for s in result.get("sections", [])
+        ]
+        n_adjustments = result.get("n_adjustments")
+    eta = efficiency.get((strategy, algorithm), {})
+    return {
+        "status": result["status"],
+        "message": result.get("message", ""),
+        "within_band": result.get("within_band", result["status"] == "ok"),
+        "n_adjustments": n_adjustments,
+        "switch_points_A_cm2": [s["j_end_A_cm2"] for s in sections[:-1]],
+        "sections": sections,
+        "deviation_pct": {k: _num(result["deviation_pct"].get(k)) for k in ("min", "max")},
+        "plant_deviation_pct": _plant_range(plant, strategy, algorithm),
+        "mean_efficiency_pct": _num(100 * eta["mean_eta"]) if "mean_eta" in eta else None,
+        "infeasible_at_j_A_cm2": result.get("infeasible_at_j_A_cm2"),
+    }
+
+
+def scenario_summary(
+    name: str,
+    spec: dict,
+    results: list[dict],
+    certification: dict,
+    plant: pd.DataFrame,
+    efficiency: dict,
+    mechanism: pd.DataFrame,
+) -> dict:
+    """One scenario's block of summary.json."""
+    eff = {(s["strategy"], s["algorithm"]): s for s in efficiency["strategies"]}
+    strategies: dict[str, dict] = {}
+    for result in results:
+        strategies.setdefault(result["strategy"], {})[result["algorithm"]] = _strategy_entry(
+            result, plant, eff
+        )
+    cases = {
+        s["strategy"]: _num(100 * s["mean_eta"])
+        for s in efficiency["strategies"]
+        if s["algorithm"] == "none"
+    }
+    mech = {}
+    for (strategy, algorithm), rows in mechanism.groupby(["strategy", "algorithm"], sort=True):
+        mech.setdefault(strategy, {})[algorithm] = {
+            point: _num(c)
+            for point, c in zip(rows["point"], rows["c_interface_mean_mol_L"], strict=True)
+        }
+    return {
+        **{k: spec[k] for k in ("V_set_V", "band_pct", "j_min_A_cm2", "j_max_A_cm2")},
+        "strategies": strategies,
+        "certification": {
+            "all_targets_met": certification.get("all_targets_met"),
+            "reference_regular_max_abs_pct": _num(
+                certification["reference"]["regular"]["deviation_pct"]["max_abs"]
+            ),
+            "reference_n_adjustments": certification["reference"]["adaptive"].get(
+                "n_adjustments"
+            ),
+            "algorithms": certification.get("algorithms", {}),
+        },
+        "unoptimised_mean_efficiency_pct": cases,
+        "interface_methanol_mean_mol_L": mech,
+    }
+
+
+def data_summary(validated: dict, bench_truth: dict | None) -> dict:
+    runs = validated.get("runs", {})
+    return {
+        "raw_dir": validated.get("raw_dir"),
+        "runs_per_purpose": runs.get("per_purpose", runs.get("counts_per_purpose")),
+        "n_points": validated.get("polarization", {}).get("n_points"),
+        "source": "virtual bench" if bench_truth else "user data",
+        "bench_generator_version": (bench_truth or {}).get("generator_version"),
+    }
+
+
+def degradation_summary(degradation: dict, bench_truth: dict | None) -> dict:
+    rate = degradation.get("degradation_rate_V_h")
+    out = {
+        "rate_mV_h": _num(1e3 * rate) if rate is not None else None,
+        "rate_std_error_mV_h": _num(1e3 * degradation.get("common_slope_se_V_h", np.nan)),
+        "slope_depends_on_j": degradation.get("slope_depends_on_j"),
+        "reference_time_h": degradation.get("reference_time_h"),
+    }
+    truth = ((bench_truth or {}).get("degradation") or {}).get("rate_V_h")
+    if truth:
+        out["true_rate_mV_h"] = 1e3 * truth
+        out["relative_error"] = _num(rate / truth - 1) if rate is not None else None
+    return out
+
+
+def fit_summary(fit: dict, crossover: dict) -> dict:
+    rmse = fit.get("rmse_V", {})
+    return {
+        "rmse_training_mV": _num(1e3 * rmse["training"]) if "training" in rmse else None,
+        "rmse_cross_validation_mV": _num(1e3 * rmse["cross_validation"])
+        if "cross_validation" in rmse
+        else None,
+        "rmse_validation_mV": _num(1e3 * rmse["validation"]) if "validation" in rmse else None,
+        "condition_number": _num(fit.get("condition_number_fitted_parametrisation")),
+        "warnings": fit.get("warnings", []),
+        "crossover_rmse_mol_s_cm2": _num(crossover.get("fit", {}).get("rmse_mol_s_cm2")),
+        "crossover_relative_rmse": _num(crossover.get("fit", {}).get("relative_rmse")),
+    }
+
+
+def _first(values, default=None):
+    for v in values:
+        if v is not None:
+            return v
+    return default
+
+
+def paper_comparison(summary: dict, paper_points: pd.DataFrame, response: pd.DataFrame,
+                     sensitivity: pd.DataFrame, curves: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Every number the paper reports that this workflow reproduces, beside ours (SPEC §6)."""
+    rows = []
+
+    def add(quantity, paper, ours, unit, note=""):
+        rows.append({"quantity": quantity, "paper": paper, "this_run": ours, "unit": unit,
+                     "note": note})
+
+    base = summary["scenarios"].get("paper_baseline")
+    # Table 2 cases with the active model (from the strategy curves)
+    if "paper_baseline" in curves:
+        c = curves["paper_baseline"]
+        for case, values in (("case_1", (0.3556, 0.0768)), ("case_2", (0.4638, 0.2092))):
+            rows_case = c[c["strategy"] == case]
+            for j, v in zip((0.02, 0.06), values, strict=True):
+                hit = rows_case[np.isclose(rows_case["j_A_cm2"], j)]
+                add(f"Table 2 {case}: V at {j} A/cm2", v,
+                    _num(hit["V_V"].iloc[0]) if len(hit) else None, "V", "active model")
+    pp = paper_points.set_index("point")
+    for point in ("case_1_j_min", "case_2_j_min"):
+        add(f"printed coefficients: V at {point}", _num(pp.loc[point, "reported_V_V"]),
+            _num(pp.loc[point, "predicted_V_V"]), "V", "audit of the printed set")
+    if base:
+        for alg, r in base["strategies"].get("regular", {}).items():
+            add(f"paper_baseline regular ({alg}): deviation range", "-41.8 … +40.93",
+                f"{r['deviation_pct']['min']:.1f} … {r['deviation_pct']['max']:.1f}", "%",
+                "paper: GA at (322.8 K, 0.6 M, 5.5 ccm, 140.8 sccm); ours at "
+                + ", ".join(f"{r['sections'][0]['operating_point'][k]:.4g}" for k in OP_KEYS))
+        for alg, r in base["strategies"].get("adaptive", {}).items():
+            add(f"paper_baseline adaptive ({alg}): max |deviation|", "< 20",
+                _num(max(abs(r["deviation_pct"]["min"] or 0), abs(r["deviation_pct"]["max"] or 0))),
+                "%")
+            add(f"paper_baseline adaptive ({alg}): adjustments (switch j)", "1 (≈0.04)",
+                f"{r['n_adjustments']} ({', '.join(f'{j:.3f}' for j in r['switch_points_A_cm2'])})",
+                "count (A/cm2)")
+    for scen, paper_n in (("tight_band", 2), ("wide_range", 2)):
+        s = summary["scenarios"].get(scen)
+        if not s:
+            continue
+        for alg, r in s["strategies"].get("adaptive", {}).items():
+            add(f"{scen} adaptive ({alg}): adjustments", paper_n, r["n_adjustments"], "count",
+                f"reference minimum: {s['certification']['reference_n_adjustments']}")
+    if base:
+        mech = base["interface_methanol_mean_mol_L"]
+        for strategy, paper in (("regular", "0.30 → 0.17"), ("adaptive", "0.63 → 0.08")):
+            for alg, points in mech.get(strategy, {}).items():
+                add(f"interface methanol, {strategy} ({alg}): j_min → j_max", paper,
+                    f"{points.get('j_min', float('nan')):.3f} → "
+                    f"{points.get('j_max', float('nan')):.3f}", "mol/L",
+                    "paper: 3-D CFD; ours: along-channel bench model")
+        for alg in base["strategies"].get("adaptive", {}):
+            reg = base["strategies"]["regular"].get(alg, {}).get("mean_efficiency_pct")
+            ada = base["strategies"]["adaptive"][alg]["mean_efficiency_pct"]
+            add(f"mean efficiency regular → adaptive ({alg})", "11.4 → 12.2",
+                f"{reg:.2f} → {ada:.2f}" if reg is not None and ada is not None else None, "%",
+                "paper: unoptimised vs adaptive on a second 25 cm2 stack at 0.5-2.5 A/cm2")
+    if len(response):
+        t90 = pd.to_numeric(response.get("t90_fit_s", response.get("t90_s")), errors="coerce")
+        add("flow-rate step: 90 % response time (slowest step)", "< 5",
+            _num(t90.max()) if t90.notna().any() else None, "s")
+    if len(sensitivity):
+        data = sensitivity[sensitivity["source"] == "design_data"]
+        agree = int(data["direction_agrees"].astype(bool).sum())
+        add("sensitivity: factor directions agreeing with the paper (design data)",
+            f"{len(data)}/{len(data)}", f"{agree}/{len(data)}", "count",
+            "paper: V falls with C_M, rises with T, F_A, F_M")
+        weakest = data.groupby("j_A_cm2")["weakest_agrees"].all()
+        add("sensitivity: F_M the weakest factor (design data)", "yes",
+            f"{int(weakest.sum())}/{len(weakest)} reference j", "count")
+    return pd.DataFrame(rows)
+
+
+def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict, pd.DataFrame]:
+    """summary.json's content and the paper-comparison table from the stage artifacts.
+
+    ``inputs`` has the attributes of the ``summary`` rule's input (paths), ``params``
+    those of its params (scenarios, algorithms, coefficients).
+    """
+    certification = _by_scenario(inputs.certification, "certification.json")
+    plant = _by_scenario(inputs.plant, "plant_check.csv")
+    efficiency = _by_scenario(inputs.efficiency, "efficiency_summary.json")
+    mechanism = _by_scenario(inputs.mechanism, "mechanism.csv")
+    results: dict[str, list[dict]] = {}
+    for path in inputs.strategies:
+        r = _json(path)
+        r.pop("history", None)
+        results.setdefault(Path(path).parent.name, []).append(r)
+    scenarios = {
+        name: scenario_summary(
+            name, spec, results[name], _json(certification[name]), pd.read_csv(plant[name]),
+            _json(efficiency[name]), pd.read_csv(mechanism[name]),
+        )
+        for name, spec in params.scenarios.items()
+    }
+    audit = _json(inputs.audit)
+    summary = {
+        "dmfcflow_version": __version__,
+        "model": {"coefficients": params.coefficients},
+        "audit": {
+            "printed_set_rms_residual_V": audit["rounding_consistent_fit"]["printed_rms_residual_V"],
+            "rounding_consistent_rms_residual_V": audit["rounding_consistent_fit"]["rms_residual_V"],
+            "printed_set_reaches_V_set": {
+                n: r["pointwise_reachable"] for n, r in audit["scenarios"].items()
+            },
+        },
+        "data": data_summary(_json(inputs.validated), bench_truth),
+        "degradation": degradation_summary(_json(inputs.degradation), bench_truth),
+        "fit": fit_summary(_json(inputs.fit), _json(inputs.crossover)),
+        "scenarios": scenarios,
+    }
+    curves = {Path(p).parent.name: pd.read_csv(p) for p in getattr(inputs, "curves", [])}
+    comparison = paper_comparison(
+        summary, pd.read_csv(inputs.paper_points), pd.read_csv(inputs.response),
+        pd.read_csv(inputs.sensitivity), curves,
+    )
+    summary["paper_comparison"] = comparison.astype(object).where(comparison.notna(), None).to_dict(
+        orient="records"
+    )
+    return summary, comparison
+
+
+def check_summary(summary: dict, schema_path) -> None:
+    """Validate ``summary`` against the documented JSON schema (raises on mismatch)."""
+    import jsonschema
+    import yaml
+
+    jsonschema.validate(summary, yaml.safe_load(Path(schema_path).read_text()))

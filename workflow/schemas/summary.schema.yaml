@@ -1,0 +1,116 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: dmfcflow results/summary.json
+description: Headline numbers of one workflow run, read from the stage artifacts.
+type: object
+required: [dmfcflow_version, model, audit, data, degradation, fit, scenarios, paper_comparison]
+definitions:
+  nullable_number: {type: [number, "null"]}
+  operating_point:
+    type: object
+    required: [T_K, C_M_mol_L, F_M_ccm, F_A_sccm]
+    properties:
+      T_K: {type: number}
+      C_M_mol_L: {type: number}
+      F_M_ccm: {type: number}
+      F_A_sccm: {type: number}
+  range:
+    type: object
+    required: [min, max]
+    properties:
+      min: {$ref: "#/definitions/nullable_number"}
+      max: {$ref: "#/definitions/nullable_number"}
+  strategy:
+    type: object
+    description: One strategy solved by one algorithm.
+    required: [status, n_adjustments, sections, deviation_pct, plant_deviation_pct, mean_efficiency_pct]
+    properties:
+      status: {type: string, enum: [ok, infeasible]}
+      message: {type: string}
+      within_band: {type: boolean}
+      n_adjustments: {type: [integer, "null"], minimum: 0}
+      switch_points_A_cm2: {type: array, items: {type: number}}
+      sections:
+        type: array
+        items:
+          type: object
+          required: [j_start_A_cm2, j_end_A_cm2, operating_point]
+          properties:
+            j_start_A_cm2: {type: number}
+            j_end_A_cm2: {type: number}
+            operating_point:
+              oneOf:
+                - {$ref: "#/definitions/operating_point"}
+                - {type: "null"}
+      deviation_pct: {$ref: "#/definitions/range", description: predicted by the model (percent of V_set)}
+      plant_deviation_pct: {$ref: "#/definitions/range", description: realised on the virtual bench}
+      mean_efficiency_pct: {$ref: "#/definitions/nullable_number"}
+      infeasible_at_j_A_cm2: {$ref: "#/definitions/nullable_number"}
+properties:
+  dmfcflow_version: {type: string}
+  model:
+    type: object
+    required: [coefficients]
+    properties:
+      coefficients: {type: string, enum: [fitted, published]}
+  audit:
+    type: object
+    required: [printed_set_rms_residual_V, printed_set_reaches_V_set]
+    properties:
+      printed_set_rms_residual_V: {type: number}
+      rounding_consistent_rms_residual_V: {type: number}
+      printed_set_reaches_V_set: {type: object, additionalProperties: {type: boolean}}
+  data:
+    type: object
+    required: [runs_per_purpose, n_points, source]
+    properties:
+      raw_dir: {type: [string, "null"]}
+      runs_per_purpose: {type: object, additionalProperties: {type: integer}}
+      n_points: {type: integer}
+      source: {type: string, enum: [virtual bench, user data]}
+  degradation:
+    type: object
+    required: [rate_mV_h]
+    properties:
+      rate_mV_h: {$ref: "#/definitions/nullable_number"}
+      rate_std_error_mV_h: {$ref: "#/definitions/nullable_number"}
+      true_rate_mV_h: {type: number}
+      relative_error: {$ref: "#/definitions/nullable_number"}
+  fit:
+    type: object
+    required: [rmse_training_mV, rmse_cross_validation_mV, rmse_validation_mV]
+    properties:
+      rmse_training_mV: {$ref: "#/definitions/nullable_number"}
+      rmse_cross_validation_mV: {$ref: "#/definitions/nullable_number"}
+      rmse_validation_mV: {$ref: "#/definitions/nullable_number"}
+      condition_number: {$ref: "#/definitions/nullable_number"}
+      warnings: {type: array, items: {type: string}}
+  scenarios:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [V_set_V, band_pct, j_min_A_cm2, j_max_A_cm2, strategies, certification]
+      properties:
+        V_set_V: {type: number}
+        band_pct: {type: number}
+        j_min_A_cm2: {type: number}
+        j_max_A_cm2: {type: number}
+        strategies:
+          type: object
+          required: [regular, adaptive]
+          properties:
+            regular: {type: object, additionalProperties: {$ref: "#/definitions/strategy"}}
+            adaptive: {type: object, additionalProperties: {$ref: "#/definitions/strategy"}}
+        certification:
+          type: object
+          properties:
+            all_targets_met: {type: [boolean, "null"]}
+            reference_regular_max_abs_pct: {$ref: "#/definitions/nullable_number"}
+            reference_n_adjustments: {type: [integer, "null"]}
+        unoptimised_mean_efficiency_pct: {type: object}
+        interface_methanol_mean_mol_L: {type: object}
+  paper_comparison:
+    type: array
+    items:
+      type: object
+      required: [quantity, paper, this_run, unit]

@@ -1,0 +1,53 @@
+"""Efficiency along every curve of one scenario (thin wrapper around dmfcflow.efficiency)."""
+
+import logging
+
+import pandas as pd
+
+from dmfcflow import efficiency
+from dmfcflow.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
+from dmfcflow.crossover import CrossoverError, CrossoverModel
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
+
+log = logging.getLogger("dmfcflow.analysis")
+
+
+def main(snakemake):
+    prm = snakemake.params
+    curves_path = str(snakemake.input.curves)
+    curves = pd.read_csv(curves_path)
+    try:
+        crossover = CrossoverModel.from_json(snakemake.input.crossover)
+    except CrossoverError as err:
+        raise DmfcflowError(str(err)) from err
+    try:
+        table = efficiency.efficiency_along_curves(
+            curves, crossover, prm.LHV_kJ_mol, table=curves_path
+        )
+        summary = efficiency.efficiency_summary(table)
+    except efficiency.EfficiencyError as err:
+        raise DmfcflowError(str(err)) from err
+    write_csv(table, snakemake.output.table)
+    for row in summary:
+        log.info("%s %s: mean eta %.4f", row["strategy"], row["algorithm"], row["mean_eta"])
+    default_lhv = prm.LHV_kJ_mol == LHV_METHANOL_LIQUID_KJ_MOL
+    write_json(
+        {
+            "scenario": prm.scenario,
+            "definition": "eta = V j / (LHV (N_cons + N_cross)), N_cons = j/(6F); mean_eta is "
+            "the current-density average (trapezoid) over each curve",
+            "LHV_kJ_mol": prm.LHV_kJ_mol,
+            "LHV_source": LHV_SOURCE if default_lhv else "configured (efficiency.LHV_kJ_mol)",
+            "LHV_voltage_equivalent_V": voltage_equivalent_V(prm.LHV_kJ_mol),
+            "crossover_model": str(snakemake.input.crossover),
+            "strategies": summary,
+            "adaptive_minus_regular_mean_eta": efficiency.adaptive_gain(summary),
+        },
+        snakemake.output.summary,
+    )
+    efficiency.plot_efficiency(
+        table, summary, snakemake.output.figure, title=f"{prm.scenario}: efficiency"
+    )
+
+
+run(snakemake, main)

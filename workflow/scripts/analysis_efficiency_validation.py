@@ -1,0 +1,70 @@
+"""Measured (cathode CO2) vs model efficiency of the validation runs."""
+
+import logging
+
+from dmfcflow import efficiency
+from dmfcflow.crossover import CrossoverError, CrossoverModel
+from dmfcflow.model import cell_voltage
+from dmfcflow.parameters import load_parameter_set
+from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
+
+log = logging.getLogger("dmfcflow.analysis")
+
+
+def main(snakemake):
+    prm = snakemake.params
+    try:
+        raw = load_raw(prm.raw_dir)
+    except RawDataError as err:
+        raise DmfcflowError(str(err)) from err
+    try:
+        p = load_parameter_set(str(snakemake.input.coefficients))
+    except ValueError as err:
+        raise DmfcflowError(f"{snakemake.input.coefficients}: {err}") from err
+    try:
+        crossover = CrossoverModel.from_json(snakemake.input.crossover)
+    except CrossoverError as err:
+        raise DmfcflowError(str(err)) from err
+
+    def voltage(j, T, C, F_M, F_A):
+        return cell_voltage(j, T, C, F_M, F_A, p)
+
+    try:
+        points = efficiency.measured_efficiency(
+            raw.runs,
+            raw.polarization,
+            raw.cell["active_area_cm2"],
+            purposes=prm.purposes,
+            LHV_kJ_mol=prm.LHV_kJ_mol,
+        )
+    except efficiency.EfficiencyError as err:
+        raise DmfcflowError(f"{prm.raw_dir}/{err} (config efficiency.measured_purposes)") from err
+    points = efficiency.add_model_efficiency(points, voltage, crossover, prm.LHV_kJ_mol)
+    summary = efficiency.validation_summary(points)
+    for row in summary:
+        log.info(
+            "%s: mean eta measured %.4f, model %.4f, rms diff %.4f",
+            row["run_id"],
+            row["mean_eta_meas"],
+            row["mean_eta_model"],
+            row["rms_eta_diff"],
+        )
+    write_csv(points, snakemake.output.table)
+    write_json(
+        {
+            "purposes": list(prm.purposes),
+            "LHV_kJ_mol": prm.LHV_kJ_mol,
+            "active_area_cm2": raw.cell["active_area_cm2"],
+            "coefficients": str(snakemake.input.coefficients),
+            "crossover_model": str(snakemake.input.crossover),
+            "co2_method": "one CO2 per crossed methanol; dry cathode-gas balance "
+            "N_cross = y (n_air/A - 1.5 j/(6F)) / (1 + y/2), sccm at 0 degC and 1 atm",
+            "runs": summary,
+        },
+        snakemake.output.summary,
+    )
+    efficiency.plot_validation(points, snakemake.output.figure)
+
+
+run(snakemake, main)

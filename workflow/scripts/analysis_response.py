@@ -1,0 +1,36 @@
+"""Voltage change and response times of the step experiments (dmfcflow.response)."""
+
+import logging
+
+from dmfcflow import response
+from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv
+
+log = logging.getLogger("dmfcflow.analysis")
+
+
+def main(snakemake):
+    prm = snakemake.params
+    try:
+        raw = load_raw(prm.raw_dir)
+    except RawDataError as err:
+        raise DmfcflowError(str(err)) from err
+    try:
+        table = response.response_table(
+            raw.steps,
+            raw.step_response,
+            level_window_s=prm.level_window_s,
+            smooth_s=prm.smooth_s,
+            fractions=[pct / 100 for pct in prm.levels_pct],
+            noise_margin_sigma=prm.noise_margin_sigma,
+        )
+    except response.StepResponseError as err:
+        raise DmfcflowError(f"{prm.raw_dir}/{err} (config response.*)") from err
+    for row in table.to_dict("records"):
+        log.info("%s (%s): dV %.4f V", row["step_id"], row["description"], row["dV_V"])
+    write_csv(table, snakemake.output.table)
+    traces = response.relative_traces(raw.steps, raw.step_response)
+    response.plot_response(table, traces, snakemake.output.figure)
+
+
+run(snakemake, main)
