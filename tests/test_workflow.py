@@ -88,3 +88,92 @@ def test_audit_outputs(run_dirs):
     reach = json.loads((first / "results/audit/reachability.json").read_text())
     assert reach["scenarios"]["paper_baseline"]["pointwise_reachable"] is False
     assert (first / "results/audit/paper_points.csv").read_text().startswith("point,source,T_K")
+
+
+def test_reports_executed_without_errors(run_dirs):
+    import nbformat
+
+    first, _, _ = run_dirs
+    reports = sorted((first / "results/reports").glob("*.ipynb"))
+    names = {p.stem for p in reports}
+    assert names == {
+        "campaign",
+        "scenario_paper_baseline",
+        "scenario_tight_band",
+        "scenario_wide_range",
+    }
+    for path in reports:
+        nb = nbformat.read(path, as_version=4)
+        errors = [
+            o
+            for c in nb.cells
+            if c.cell_type == "code"
+            for o in c.get("outputs", [])
+            if o.output_type == "error"
+        ]
+        assert not errors, f"{path.name} has error cells"
+        assert path.with_suffix(".html").stat().st_size > 10_000
+
+
+def test_summary_matches_its_schema_and_artifacts(run_dirs):
+    from dmfcflow.summary import check_summary
+
+    first, _, _ = run_dirs
+    summary = json.loads((first / "results/summary.json").read_text())
+    check_summary(summary, ROOT / "workflow/schemas/summary.schema.yaml")
+    assert set(summary["scenarios"]) == {"paper_baseline", "tight_band", "wide_range"}
+    regular = json.loads((first / "results/strategy/paper_baseline/regular_GA.json").read_text())
+    entry = summary["scenarios"]["paper_baseline"]["strategies"]["regular"]["GA"]
+    assert entry["deviation_pct"]["max"] == pytest.approx(regular["deviation_pct"]["max"])
+    assert entry["n_adjustments"] == 0
+    for name, s in summary["scenarios"].items():
+        for alg, r in s["strategies"]["adaptive"].items():
+            if r["status"] == "ok":
+                assert len(r["sections"]) == r["n_adjustments"] + 1, (name, alg)
+    assert summary["degradation"]["relative_error"] == pytest.approx(0.0, abs=0.1)
+
+
+def test_efficiency_formula_on_an_artifact_point(run_dirs):
+    import pandas as pd
+
+    first, _, _ = run_dirs
+    table = pd.read_csv(first / "results/analysis/paper_baseline/efficiency.csv")
+    row = table.iloc[len(table) // 2]
+    # eta = V j / (LHV (j / (6 F) + N_cross)), LHV = 638 kJ/mol, F = 96485.33212 C/mol
+    n_cons = row.j_A_cm2 / (6 * 96485.33212)
+    eta = row.V_V * row.j_A_cm2 / (638.0e3 * (n_cons + row.N_cross_mol_s_cm2))
+    assert row.N_cons_mol_s_cm2 == pytest.approx(n_cons, rel=1e-6)
+    assert row.eta == pytest.approx(eta, rel=1e-6)
+
+
+def test_notebook_runs_by_hand_with_papermill(run_dirs, tmp_path):
+    import nbformat
+
+    first, _, _ = run_dirs
+    out = tmp_path / "tight.ipynb"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "papermill",
+            "workflow/notebooks/scenario.ipynb",
+            str(out),
+            "-p",
+            "scenario",
+            "tight_band",
+            "--no-progress-bar",
+        ],
+        cwd=first,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    nb = nbformat.read(out, as_version=4)
+    text = json.dumps([c.get("outputs", []) for c in nb.cells if c.cell_type == "code"])
+    assert "**tight_band**" in text and "15.0 %" in text
+
+
+def test_snakemake_report(run_dirs):
+    first, _, _ = run_dirs
+    proc = _snakemake(first, "--report", "results/report.html")
+    assert (first / "results/report.html").stat().st_size > 100_000, proc.stderr[-2000:]
