@@ -34,14 +34,18 @@ degradation:
   # Current densities at which degradation runs are read off their curves (A/cm2).
   j_A_cm2: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
   # Slope used for compensation: "auto" (one common slope unless the F-test of a
-  # j-dependent slope rejects it at level alpha), "common" or "per_j".
+  # slope linear in j rejects it at level alpha), "common", "linear_j" or "per_j".
   slope_model: auto
   alpha: 0.05
 
 fit:
   # Random starts of the closed-circuit nonlinear least squares (the printed set is
   # always one more start).
-  n_starts: 8
+  n_starts: 12
+  # Further starts: the best n_screened_starts of n_screen uniform candidates, ranked
+  # by their cost (cheap: one linear solve each).
+  n_screened_starts: 4
+  n_screen: 300
   # Folds of leave-runs-out cross-validation.
   cv_folds: 5
   seed: 20190101
@@ -88,8 +92,11 @@ optimisation:
   algorithms: [GA, PSO]
   # Points of the dense current-density grid over [j_min, j_max].
   j_grid_points: 81
-  pop_size: 60
-  n_gen: 120
+  pop_size: 50
+  n_gen: 80
+  # Extra runs (new seeds) when a run finds no feasible solution (a regular point, or an
+  # adaptive section), before the result is declared infeasible.
+  restarts: 2
   # Adaptive strategy (paper eq. 2), solved section by section from j_min: minimise
   # w1 * (voltage drop across the section) + w2 / (section width), under the band on
   # every grid point of the section. w1 in 1/V, w2 in A/cm2 (both terms dimensionless);
@@ -125,15 +132,45 @@ response:
   # Seconds averaged before the step and at the end of the record for the two levels.
   level_window_s: 5.0
   # Width (s) of the centred moving average applied after the step (noise margin).
-  smooth_s: 0.5
+  smooth_s: 1.0
   # Fractions of the final change whose first crossing times are reported (percent).
   levels_pct: [63.0, 90.0]
-  # Changes smaller than this multiple of the pre-step noise get no response times.
-  min_change_noise_ratio: 5.0
+  # Noise margin k (sigmas): a step must exceed k standard errors of the level
+  # difference, and a level k smoothed-noise sigmas, to get a crossing time.
+  noise_margin_sigma: 3.0
 
 bench:
-  # Seed of the virtual test bench campaign (target `snakemake bench`).
+  # Seed of the virtual test bench campaign (target `snakemake bench`, not part of `all`;
+  # it regenerates the shipped data/raw/ campaign into results/bench/raw/).
   seed: 20190101
+  # Bench parameter set: "" = the calibrated set shipped in dmfcflow/bench/calibrated.yaml,
+  # or the path of a parameter YAML (e.g. results/bench/calibrated.yaml).
+  parameters: ""
+  # Polarization runs: current step (A/cm2), highest current tried, voltage floor (V),
+  # dwell per point (s) and open-circuit conditioning before each run (h).
+  j_step_A_cm2: 0.0025
+  j_max_A_cm2: 0.5
+  V_floor_V: 0.03
+  dwell_s: 60.0
+  conditioning_h: 0.5
+  # Measurement noise (standard deviations): voltage (V), step-experiment voltage (V,
+  # high-rate logger), CO2 relative (-) and absolute (ppm), high-frequency resistance.
+  noise_V_V: 0.002
+  noise_step_V_V: 0.0005
+  noise_co2_rel: 0.02
+  noise_co2_ppm: 20.0
+  noise_asr_ohm_cm2: 0.01
+  # Resistance readings per design temperature.
+  hfr_repeats: 3
+  # Degradation runs and the reference operating point they repeat (the centre levels).
+  n_degradation_runs: 20
+  degradation_point: {T_K: 323.0, C_M_mol_L: 1.0, F_M_ccm: 4.5, F_A_sccm: 108.7}
+  # Step experiments (S1 air flow, S2 air and feed): fixed current (A/cm2), sampling (Hz),
+  # duration (s) and time of the commanded step (s).
+  step_j_A_cm2: 0.06
+  step_sample_rate_Hz: 10.0
+  step_duration_s: 90.0
+  step_time_s: 10.0
 
 reports:
   # Jupyter kernel papermill runs the report notebooks with.

@@ -112,10 +112,11 @@ properties:
         default: [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
       slope_model:
         type: string
-        enum: [auto, common, per_j]
+        enum: [auto, common, linear_j, per_j]
         description: >-
           Slope that compensates the runs: auto (one common slope unless the F-test of a
-          j-dependent slope rejects it at level alpha), common, or per_j (interpolated in j).
+          slope linear in j rejects it at level alpha), common, linear_j (s0 + s1 j), or
+          per_j (a slope per read-off j, interpolated in j).
         default: auto
       alpha:
         type: number
@@ -132,8 +133,18 @@ properties:
       n_starts:
         type: integer
         minimum: 0
-        description: Random starts of the closed-circuit nonlinear least squares (the printed set is always one more).
-        default: 8
+        description: Uniform random starts of the closed-circuit nonlinear least squares (the printed set is always one more).
+        default: 12
+      n_screened_starts:
+        type: integer
+        minimum: 0
+        description: Further starts, the best of n_screen uniform candidates ranked by their cost.
+        default: 4
+      n_screen:
+        type: integer
+        minimum: 0
+        description: Uniform candidates screened for the n_screened_starts.
+        default: 300
       cv_folds:
         type: integer
         minimum: 2
@@ -286,12 +297,17 @@ properties:
         type: integer
         minimum: 4
         description: Population (swarm) size.
-        default: 60
+        default: 50
       n_gen:
         type: integer
         minimum: 1
         description: Generations (iterations) per optimiser run.
-        default: 120
+        default: 80
+      restarts:
+        type: integer
+        minimum: 0
+        description: Extra runs with new seeds when a run (regular, or one adaptive section) finds nothing feasible.
+        default: 2
       w1:
         type: number
         minimum: 0
@@ -373,8 +389,8 @@ properties:
       smooth_s:
         type: number
         minimum: 0
-        description: Width (s) of the centred moving average applied to the post-step voltage before the level crossings are found (noise margin; 0 = none).
-        default: 0.5
+        description: Width (s) of the centred moving average applied to the post-step voltage before the level crossings are found (noise margin; 0 = none). It shifts a first-order crossing by about tau ln(sinh(w/2tau)/(w/2tau)), 0.04 s for w = 1 s and tau = 1 s.
+        default: 1.0
       levels_pct:
         type: array
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 100}
@@ -382,21 +398,121 @@ properties:
         uniqueItems: true
         description: Fractions (percent) of the final voltage change whose first crossing times after the step are reported (t63_s, t90_s).
         default: [63.0, 90.0]
-      min_change_noise_ratio:
+      noise_margin_sigma:
         type: number
         minimum: 0
-        description: A step whose voltage change is below this multiple of the pre-step noise (standard deviation) gets no response times.
-        default: 5.0
+        description: >-
+          Noise margin k in standard deviations: a step is resolved when its voltage change
+          exceeds k standard errors of the difference of the two level means, and a 63 %/90 %
+          crossing time is reported only when that level stands k smoothed-noise sigmas clear
+          of the start and the final value.
+        default: 3.0
 
   bench:
     type: object
-    description: Virtual test bench (target `snakemake bench`).
+    description: Virtual test bench (target `snakemake bench`, not part of `all`).
     default: {}
+    additionalProperties: false
     properties:
       seed:
         type: integer
         description: Seed of the generated campaign.
         default: 20190101
+      parameters:
+        type: string
+        description: Bench parameter YAML; empty for the calibrated set shipped in the package.
+        default: ""
+      j_step_A_cm2:
+        type: number
+        description: Current-density step of the polarization runs (A/cm2).
+        default: 0.0025
+        exclusiveMinimum: 0
+      j_max_A_cm2:
+        type: number
+        description: Highest current density tried in a run (A/cm2).
+        default: 0.5
+        exclusiveMinimum: 0
+      V_floor_V:
+        type: number
+        description: A run stops when the voltage falls below this floor (V).
+        default: 0.03
+        minimum: 0
+      dwell_s:
+        type: number
+        description: Dwell time per polarization point (s).
+        default: 60.0
+        exclusiveMinimum: 0
+      conditioning_h:
+        type: number
+        description: Open-circuit conditioning before each run (h).
+        default: 0.5
+        minimum: 0
+      noise_V_V:
+        type: number
+        description: Standard deviation of the voltage noise (V).
+        default: 0.002
+        minimum: 0
+      noise_step_V_V:
+        type: number
+        description: Standard deviation of the step-experiment voltage noise (V).
+        default: 0.0005
+        minimum: 0
+      noise_co2_rel:
+        type: number
+        description: Relative standard deviation of the CO2 reading (-).
+        default: 0.02
+        minimum: 0
+      noise_co2_ppm:
+        type: number
+        description: Absolute standard deviation of the CO2 reading (ppm).
+        default: 20.0
+        minimum: 0
+      noise_asr_ohm_cm2:
+        type: number
+        description: Standard deviation of the resistance reading (ohm cm2).
+        default: 0.01
+        minimum: 0
+      hfr_repeats:
+        type: integer
+        description: Resistance readings per design temperature.
+        default: 3
+        minimum: 1
+      n_degradation_runs:
+        type: integer
+        description: Degradation runs at the reference point.
+        default: 20
+        minimum: 2
+      degradation_point:
+        type: object
+        description: Operating point the degradation runs repeat.
+        default: {T_K: 323.0, C_M_mol_L: 1.0, F_M_ccm: 4.5, F_A_sccm: 108.7}
+        required: [T_K, C_M_mol_L, F_M_ccm, F_A_sccm]
+        additionalProperties: false
+        properties:
+          T_K: {type: number, description: Temperature (K)., default: 323.0}
+          C_M_mol_L: {type: number, description: Methanol concentration (mol/L)., default: 1.0}
+          F_M_ccm: {type: number, description: Feed flow (cm3/min)., default: 4.5}
+          F_A_sccm: {type: number, description: Air flow (sccm)., default: 108.7}
+      step_j_A_cm2:
+        type: number
+        description: Fixed current density of the step experiments (A/cm2).
+        default: 0.06
+        exclusiveMinimum: 0
+      step_sample_rate_Hz:
+        type: number
+        description: Sampling rate of the step experiments (Hz).
+        default: 10.0
+        exclusiveMinimum: 0
+      step_duration_s:
+        type: number
+        description: Duration of each step experiment (s).
+        default: 90.0
+        exclusiveMinimum: 0
+      step_time_s:
+        type: number
+        description: Time of the commanded step within the experiment (s).
+        default: 10.0
+        exclusiveMinimum: 0
 
   reports:
     type: object

@@ -1,0 +1,37 @@
+"""Virtual DMFC test bench: physics-based steady state, dynamics and campaign generator.
+
+The bench stands in for the paper's laboratory rig (its raw data are not public) and for
+its 3-D CFD model. Public interface::
+
+    from dmfcflow.bench import load_bench_parameters, simulate, polarization_curve
+
+See :mod:`dmfcflow.bench.cell` (through-plane model, with equations and references),
+:mod:`dmfcflow.bench.channel` (along-channel solve), :mod:`dmfcflow.bench.dynamics`,
+:mod:`dmfcflow.bench.calibration` and :mod:`dmfcflow.bench.campaign`.
+"""
+
+from .channel import (
+    BenchInputError,
+    BenchSolution,
+    SteadyState,
+    limiting_current_density,
+    polarization_curve,
+    segment_positions,
+    simulate,
+    solve,
+)
+from .parameters import BenchParameterError, BenchParameters, load_bench_parameters
+
+__all__ = [
+    "BenchInputError",
+    "BenchParameterError",
+    "BenchParameters",
+    "BenchSolution",
+    "SteadyState",
+    "limiting_current_density",
+    "load_bench_parameters",
+    "polarization_curve",
+    "segment_positions",
+    "simulate",
+    "solve",
+]

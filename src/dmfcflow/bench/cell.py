@@ -1,0 +1,254 @@
+"""Through-plane model of one DMFC segment (membrane electrode assembly), vectorised.
+
+Internal units: cm, s, mol, A; concentrations in mol/cm3 (= 1e-3 mol/L).
+
+Methanol, channel -> anode catalyst layer (one-dimensional, steady, linear transport;
+Scott et al. 1999, Garcia et al. 2004)::
+
+    N_tot = k_ad (c_ch - c_cl) = j/(6F) + N_cross                    (1)
+    N_cross = K(j) c_cl,  K = v / (1 - exp(-v/k_m)),  v = n_d j / (F c_w)      (2)
+
+``k_ad`` combines the channel-side (Leveque, k ~ F_M^(1/3) D^(2/3)) and the diffusion-layer
+mass-transfer coefficients in series. Eq. (2) is the exact solution of one-dimensional
+diffusion (``k_m = D_m/delta_m``) with electro-osmotic drift through the membrane
+(methanol fully oxidised at the cathode, so c = 0 there): the drag moves ``n_d`` water
+per proton (Ren et al. 2000) and methanol with it at the mole ratio ``c/c_w``, i.e. at the
+velocity ``v = xi j``, ``xi = n_d/(F c_w)``. K -> k_m + v/2 for small Peclet numbers
+v/k_m. Eliminating N_cross gives the interface concentration in closed form::
+
+    c_cl = (k_ad c_ch - j/(6F)) / (k_ad + K(j))                                 (3)
+
+which reaches zero at the local limiting current ``j_lim = 6F k_ad c_ch``.
+
+Kinetics (Butler-Volmer in asinh form; Tafel far from equilibrium)::
+
+    eta_a = b_a asinh( j / (2 j0_a (c_cl/c_ref)^gamma) ),  b_a = RT/(alpha_a F)       (4)
+    eta_c = b_c asinh( (j + j_x) / (2 j0_c x_O2,cl/x_air) ),  j_x = 6F N_cross      (5)
+    x_O2,cl = x_O2,ch - (j + j_x)/(4F h_O2),  h_O2 ~ F_A^beta                      (6)
+
+The cathode carries the crossover current j_x (methanol oxidised on Pt in parallel with
+oxygen reduction: the mixed potential that lowers the open-circuit voltage). The cell
+voltage of a segment is (Garcia et al. 2004; Barbir, PEM Fuel Cells, 2nd ed., 2013)::
+
+    V = E_rev(T) - eta_a - eta_c - ASR(T) j                                           (7)
+
+with E_rev = 1.21 V at 298.15 K and dE/dT = dS/(6F) = -1.4e-4 V/K (liquid methanol,
+liquid water). Exchange current densities, diffusivities, the drag coefficient and the ASR
+follow Arrhenius laws about T_ref = 323.15 K.
+
+References: K. Scott, W. Taama, P. Argyropoulos, J. Power Sources 79 (1999) 43-59;
+A. A. Kulikovsky, J. Electrochem. Soc. 150 (2003) A1432; B. L. Garcia, V. A.
+Sethuraman, J. W. Weidner, R. E. White, R. Dougal, J. Fuel Cell Sci. Technol. 1 (2004)
+43-48; X. Ren, T. E. Springer, S. Gottesfeld, J. Electrochem. Soc. 147 (2000) 92-98.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .parameters import (
+    FARADAY_C_MOL,
+    MOLAR_VOLUME_CM3_MOL,
+    R_J_MOL_K,
+    T_REF_K,
+    BenchParameters,
+)
+
+F = FARADAY_C_MOL
+SIX_F = 6.0 * F
+FOUR_F = 4.0 * F
+
+
+def arrhenius(value_ref, E_K, T_K):
+    """``value_ref * exp(E_K (1/T_ref - 1/T))`` with T_ref = 323.15 K."""
+    return value_ref * np.exp(E_K * (1.0 / T_REF_K - 1.0 / np.asarray(T_K, dtype=float)))
+
+
+def reversible_voltage(T_K, p: BenchParameters):
+    """Thermodynamic cell voltage E_rev(T) (V)."""
+    return p.E_rev_298_V + p.dE_rev_dT_V_K * (np.asarray(T_K, dtype=float) - 298.15)
+
+
+def area_specific_resistance(T_K, p: BenchParameters):
+    """Area-specific resistance ASR(T) = ASR_ref exp(E (1/T - 1/T_ref)) (ohm cm2).
+
+    The membrane conductivity is Arrhenius, so the resistance falls with temperature.
+    """
+    return arrhenius(p.asr_ref_ohm_cm2, -p.E_asr_K, T_K)
+
+
+def anode_mass_transfer(T_K, F_M_ccm, p: BenchParameters):
+    """Overall channel -> catalyst-layer mass-transfer coefficient k_ad (cm/s)."""
+    D_rel = arrhenius(1.0, p.E_diffusion_K, T_K)
+    k_ch = (
+        p.k_channel_ref_cm_s
+        * (np.asarray(F_M_ccm, dtype=float) / p.F_M_ref_ccm) ** p.channel_flow_exponent
+        * D_rel ** (2.0 / 3.0)
+    )
+    k_gdl = p.k_diffusion_layer_ref_cm_s * D_rel
+    return 1.0 / (1.0 / k_ch + 1.0 / k_gdl)
+
+
+def cathode_mass_transfer(F_A_sccm, p: BenchParameters):
+    """Oxygen mass-transfer coefficient channel -> cathode catalyst, h_O2 (mol/(s cm2)).
+
+    ``h_O2 = h_ref (F_A/F_A,ref)^beta``: convective transfer in the channel and the removal
+    of liquid water from the cathode diffusion layer both improve with the air flow
+    (beta = 1/3 for Leveque; larger when flooding dominates).
+    """
+    return p.h_O2_mol_s_cm2 * (np.asarray(F_A_sccm, dtype=float) / p.F_A_ref_sccm) ** (
+        p.h_O2_flow_exponent
+    )
+
+
+@dataclass(frozen=True)
+class SegmentProperties:
+    """Operating-point properties shared by all segments (arrays broadcastable)."""
+
+    k_ad: np.ndarray  # cm/s
+    k_m: np.ndarray  # cm/s
+    xi: np.ndarray  # cm3/C (methanol drag per unit current and concentration)
+    b_a: np.ndarray  # V
+    b_c: np.ndarray  # V
+    j0_a: np.ndarray  # A/cm2
+    j0_c: np.ndarray  # A/cm2
+    asr: np.ndarray  # ohm cm2
+    E_rev: np.ndarray  # V
+    c_ref: float  # mol/cm3
+    order_a: float
+    x_air: float
+    h_O2: np.ndarray  # mol/(s cm2)
+
+
+def segment_properties(T_K, F_M_ccm, F_A_sccm, p: BenchParameters) -> SegmentProperties:
+    """Temperature- and flow-dependent properties of the through-plane model."""
+    T = np.asarray(T_K, dtype=float)
+    RT_F = R_J_MOL_K * T / F
+    n_d = arrhenius(p.drag_water_ref, p.E_drag_K, T)
+    return SegmentProperties(
+        k_ad=anode_mass_transfer(T, F_M_ccm, p),
+        k_m=arrhenius(p.D_membrane_ref_cm2_s, p.E_membrane_K, T) / p.membrane_thickness_cm,
+        xi=n_d / (F * p.c_water_mol_L * 1e-3),
+        b_a=RT_F / p.alpha_anode,
+        b_c=RT_F / p.alpha_cathode,
+        j0_a=arrhenius(p.j0_anode_ref_A_cm2, p.E_anode_K, T),
+        j0_c=arrhenius(p.j0_cathode_ref_A_cm2, p.E_cathode_K, T),
+        asr=area_specific_resistance(T, p),
+        E_rev=reversible_voltage(T, p),
+        c_ref=p.c_ref_mol_L * 1e-3,
+        order_a=p.order_anode,
+        x_air=p.x_O2_air,
+        h_O2=cathode_mass_transfer(F_A_sccm, p),
+    )
+
+
+def membrane_transfer(j, s: SegmentProperties):
+    """Membrane transfer coefficient K(j) of eq. (2) (cm/s) and dK/dj (cm3/C)."""
+    pe = s.xi * np.asarray(j, dtype=float) / s.k_m
+    small = np.abs(pe) < 1e-4
+    pe_safe = np.where(small, 1.0, pe)
+    e = np.exp(-pe_safe)
+    one_m = -np.expm1(-pe_safe)
+    f = np.where(small, 1.0 + pe / 2.0 + pe * pe / 12.0, pe_safe / one_m)
+    df = np.where(small, 0.5 + pe / 6.0, (one_m - pe_safe * e) / (one_m * one_m))
+    return s.k_m * f, s.xi * df
+
+
+def interface_concentration(j, c_ch, s: SegmentProperties):
+    """Methanol at the diffusion/catalyst-layer interface c_cl (mol/cm3), eq. (3)."""
+    K, _ = membrane_transfer(j, s)
+    return (s.k_ad * c_ch - j / SIX_F) / (s.k_ad + K)
+
+
+def crossover_flux(j, c_cl, s: SegmentProperties):
+    """Methanol crossover flux N_cross (mol/(s cm2)), eq. (2)."""
+    return membrane_transfer(j, s)[0] * c_cl
+
+
+def local_limit(c_ch, x_ch, s: SegmentProperties):
+    """Largest local current density (A/cm2) at channel state (c_ch, x_O2,ch).
+
+    Either the methanol at the catalyst layer (c_cl -> 0, j = 6F k_ad c_ch) or the oxygen
+    at the cathode catalyst layer (x_O2,cl -> 0, j + j_x = 4F h_O2 x_ch) runs out first.
+    """
+    j_meoh = SIX_F * s.k_ad * c_ch
+    # oxygen limit: 6F k_ad (c_ch - c_cl) = 4F h x_ch  ->  c_cl*, then j from eq. (3):
+    # g(j) = j/(6F) + c* K(j) - k_ad (c_ch - c*) = 0, increasing in j (Newton from the
+    # small-Peclet estimate)
+    c_star = c_ch - FOUR_F * s.h_O2 * x_ch / (SIX_F * s.k_ad)
+    c_pos = np.maximum(c_star, 0.0)
+    target = s.k_ad * (c_ch - c_pos)
+    j_o2 = (target - c_pos * s.k_m) / (1.0 / SIX_F + 0.5 * s.xi * c_pos)
+    for _ in range(30):
+        K, dK = membrane_transfer(j_o2, s)
+        g = j_o2 / SIX_F + c_pos * K - target
+        step = g / (1.0 / SIX_F + c_pos * dK)
+        j_o2 = j_o2 - step
+        if np.all(np.abs(step) <= 1e-15 * (1.0 + np.abs(j_o2))):
+            break
+    j_o2 = np.where(c_star > 0, j_o2, FOUR_F * s.h_O2 * x_ch)
+    return np.minimum(j_meoh, j_o2)
+
+
+def segment_voltage(j, c_ch, x_ch, s: SegmentProperties):
+    """Voltage of a segment at local current j and channel state, eq. (7).
+
+    Returns ``(V, c_cl, N_cross)``. Only meaningful below :func:`local_limit` (c_cl > 0
+    and x_O2,cl > 0); the caller guarantees that.
+    """
+    K, _ = membrane_transfer(j, s)
+    c_cl = (s.k_ad * c_ch - j / SIX_F) / (s.k_ad + K)
+    n_x = K * c_cl
+    i_c = j + SIX_F * n_x
+    x_cl = x_ch - i_c / (FOUR_F * s.h_O2)
+    sa = 2.0 * s.j0_a * (c_cl / s.c_ref) ** s.order_a
+    sc = 2.0 * s.j0_c * (x_cl / s.x_air)
+    V = s.E_rev - s.b_a * np.arcsinh(j / sa) - s.b_c * np.arcsinh(i_c / sc) - s.asr * j
+    return V, c_cl, n_x
+
+
+def air_molar_flow(F_A_sccm):
+    """Air molar flow (mol/s) of a flow in sccm (0 degC, 1 atm standard)."""
+    return np.asarray(F_A_sccm, dtype=float) / 60.0 / MOLAR_VOLUME_CM3_MOL
+
+
+def segment_jacobian(j, c_ch, x_ch, s: SegmentProperties):
+    """Voltage of a segment and its partial derivatives, for the Newton solve.
+
+    Returns ``(V, dV/dj, dV/dc_ch, dV/dx_ch, dN_tot/dj, c_cl, N_cross)``; ``dV/dj`` and
+    ``dN_tot/dj`` at fixed channel state, ``dV/dc_ch`` and ``dV/dx_ch`` at fixed j.
+    """
+    km, dK = membrane_transfer(j, s)
+    denom = s.k_ad + km
+    c_cl = (s.k_ad * c_ch - j / SIX_F) / denom
+    n_x = km * c_cl
+    i_c = j + SIX_F * n_x
+    x_cl = x_ch - i_c / (FOUR_F * s.h_O2)
+    sa = 2.0 * s.j0_a * (c_cl / s.c_ref) ** s.order_a
+    sc = 2.0 * s.j0_c * (x_cl / s.x_air)
+    z_a = j / sa
+    z_c = i_c / sc
+    ga = s.b_a / np.sqrt(1.0 + z_a * z_a)
+    gc = s.b_c / np.sqrt(1.0 + z_c * z_c)
+    V = s.E_rev - s.b_a * np.arcsinh(z_a) - s.b_c * np.arcsinh(z_c) - s.asr * j
+    # d/dj at fixed channel state
+    dc_j = (-1.0 / SIX_F - dK * c_cl) / denom
+    di_j = 1.0 + SIX_F * (dK * c_cl + km * dc_j)
+    dx_j = -di_j / (FOUR_F * s.h_O2)
+    dV_j = (
+        -ga * (1.0 / sa - z_a * s.order_a * dc_j / c_cl)
+        - gc * (di_j / sc - z_c * dx_j / x_cl)
+        - s.asr
+    )
+    # d/dc_ch at fixed j
+    dc_c = s.k_ad / denom
+    di_c = SIX_F * km * dc_c
+    dx_c = -di_c / (FOUR_F * s.h_O2)
+    dV_c = -ga * (-z_a * s.order_a * dc_c / c_cl) - gc * (di_c / sc - z_c * dx_c / x_cl)
+    # d/dx_ch at fixed j
+    dV_x = gc * z_c / x_cl
+    # N_tot = k_ad (c_ch - c_cl): derivative in j at fixed c_ch
+    dN_j = -s.k_ad * dc_j
+    return V, dV_j, dV_c, dV_x, dN_j, c_cl, n_x

@@ -1,0 +1,217 @@
+"""Virtual bench: steady-state physics, along-channel solve, limits and dynamics."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dmfcflow.bench import (
+    BenchInputError,
+    load_bench_parameters,
+    polarization_curve,
+    simulate,
+    solve,
+)
+from dmfcflow.bench.calibration import design_points
+from dmfcflow.bench.cell import segment_properties, segment_voltage
+from dmfcflow.bench.channel import POLARIZATION_COLUMNS
+from dmfcflow.bench.dynamics import DynamicsParameters, step_response
+
+P = load_bench_parameters()
+X = design_points()
+J = np.linspace(0.0, 0.1, 41)
+CENTRE = (323.0, 1.0, 4.5, 108.7)
+
+
+@pytest.fixture(scope="module")
+def design_curves():
+    return solve(X[:, 0, None], X[:, 1, None], X[:, 2, None], X[:, 3, None], J, P)
+
+
+def test_methanol_mass_balance_closes(design_curves):
+    s = design_curves
+    ok = ~s.limited
+    balance = (
+        s.methanol_in_mol_s - s.methanol_out_mol_s - s.methanol_consumed_mol_s
+    ) - s.methanol_crossed_mol_s
+    rel = np.abs(balance[ok]) / s.methanol_in_mol_s[ok]
+    assert ok.sum() > 1500
+    assert rel.max() <= 1e-9
+    # and the consumption is the Faraday current of the segments
+    F = 96485.33212
+    consumed = s.j_local_A_cm2.mean(axis=-1) * P.active_area_cm2 / (6 * F)
+    np.testing.assert_allclose(s.methanol_consumed_mol_s[ok], consumed[ok], rtol=1e-12, atol=1e-20)
+
+
+def test_segment_currents_average_to_j_and_plates_are_equipotential():
+    st = simulate(323.0, 0.5, 4.0, 93.6, 0.05)
+    assert st.j_local_A_cm2.shape == (P.n_segments,)
+    assert abs(st.j_local_A_cm2.mean() - 0.05) < 1e-12
+    # local currents fall along the channel as methanol is used up
+    assert np.all(np.diff(st.j_local_A_cm2) < 0)
+    # every segment has the same voltage at its channel state
+    s = segment_properties(323.0, 4.0, 93.6, P)
+    V_i, _, _ = segment_voltage(st.j_local_A_cm2, st.c_channel_mol_L * 1e-3, st.x_O2_channel, s)
+    np.testing.assert_allclose(V_i, st.V_V, atol=1e-9)
+    assert np.all(st.c_interface_mol_L < st.c_channel_mol_L)
+    assert np.all((st.x > 0) & (st.x < 1)) and np.all(np.diff(st.x) > 0)
+
+
+def test_polarization_curves_fall_monotonically(design_curves):
+    V = design_curves.V_V
+    for row in V:
+        finite = row[np.isfinite(row)]
+        assert finite.size >= 10
+        assert np.all(np.diff(finite) < 0)
+
+
+def test_ocv_between_0p5_and_0p8_over_the_design(design_curves):
+    ocv = design_curves.V_V[:, 0]
+    assert np.all(ocv > 0.5) and np.all(ocv < 0.8), ocv
+    # mixed potential: more methanol, more crossover, lower OCV (paper's k2 < 0)
+    s = solve(323.0, np.array([0.25, 0.5, 1.0, 1.5, 2.0]), 4.5, 108.7, 0.0, P)
+    assert np.all(np.diff(s.V_V) < -0.01)
+
+
+def test_crossover_falls_as_current_rises(design_curves):
+    N = design_curves.N_cross_mol_s_cm2
+    for row in N:
+        finite = row[np.isfinite(row)]
+        assert np.all(np.diff(finite) < 0)
+    # magnitude: 6F N_cross at OCV, 1 M, 323 K is a few tens of mA/cm2
+    j_x = 6 * 96485.33212 * simulate(*CENTRE, 0.0).N_cross_mol_s_cm2
+    assert 0.02 < j_x < 0.2
+
+
+def test_most_design_runs_reach_0p06():
+    s = solve(X[:, 0], X[:, 1], X[:, 2], X[:, 3], 0.06, P)
+    reach = np.isfinite(s.V_V) & (s.V_V > 0.03)
+    assert reach.sum() >= 38
+    # the ones that do not are low-concentration, low-temperature runs
+    assert np.all(X[~reach, 1] <= 0.5) and np.all(X[~reach, 0] <= 323.0)
+
+
+def test_limiting_current_is_explicit():
+    st = simulate(313.0, 0.25, 3.5, 108.7, 0.02)
+    j_lim = st.j_lim_A_cm2
+    assert 0.03 < j_lim < 0.1
+    beyond = simulate(313.0, 0.25, 3.5, 108.7, j_lim * 1.01)
+    assert beyond.limited and np.isnan(beyond.V_V) and np.all(np.isnan(beyond.j_local_A_cm2))
+    at = simulate(313.0, 0.25, 3.5, 108.7, j_lim)
+    assert at.limited and np.isnan(at.V_V)
+    below = simulate(313.0, 0.25, 3.5, 108.7, j_lim * 0.97)
+    assert not below.limited and np.isfinite(below.V_V)
+    # the voltage plunges toward the limit instead of being clipped
+    assert below.V_V < simulate(313.0, 0.25, 3.5, 108.7, j_lim * 0.8).V_V - 0.05
+    df = polarization_curve(313.0, 0.25, 3.5, 108.7, [0.0, 0.02, j_lim * 1.5])
+    assert np.isnan(df["V_V"].iloc[2]) and np.isfinite(df["V_V"].iloc[:2]).all()
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        (323.0, 1.0, 4.5, 108.7, -0.01),
+        (323.0, 1.0, 4.5, 108.7, float("nan")),
+        (323.0, 0.0, 4.5, 108.7, 0.01),
+        (323.0, 1.0, -1.0, 108.7, 0.01),
+        (1000.0, 1.0, 4.5, 108.7, 0.01),
+    ],
+)
+def test_bad_inputs_are_rejected(args):
+    with pytest.raises(BenchInputError):
+        simulate(*args)
+
+
+def test_polarization_curve_matches_simulate():
+    df = polarization_curve(*CENTRE, J)
+    assert tuple(df.columns) == POLARIZATION_COLUMNS
+    assert isinstance(df, pd.DataFrame) and len(df) == J.size
+    st = simulate(*CENTRE, J[12])
+    assert df["V_V"].iloc[12] == pytest.approx(st.V_V, abs=1e-12)
+    assert df["co2_ppm"].iloc[12] == pytest.approx(st.co2_ppm, rel=1e-12)
+    assert df["c_interface_mean_mol_L"].iloc[12] == pytest.approx(st.c_interface_mol_L.mean())
+    assert df["c_interface_std_mol_L"].iloc[12] == pytest.approx(st.c_interface_mol_L.std())
+    # interface methanol falls with current (paper Fig. 6: mean falls, spread grows)
+    assert np.all(np.diff(df["c_interface_mean_mol_L"]) < 0)
+
+
+def test_degradation_lowers_voltage_at_the_stated_rate():
+    fresh = simulate(*CENTRE, 0.04).V_V
+    aged = simulate(*CENTRE, 0.04, degradation_h=100.0).V_V
+    assert fresh - aged == pytest.approx(100.0 * P.degradation_rate_V_h, rel=1e-9)
+
+
+def test_cathode_co2_follows_crossover_and_air_flow():
+    a = simulate(323.0, 1.0, 4.5, 81.2, 0.02)
+    b = simulate(323.0, 1.0, 4.5, 140.8, 0.02)
+    # same crossover order of magnitude, diluted by more air
+    assert b.co2_ppm < a.co2_ppm
+    n_air = 81.2 / 60.0 / 22413.97
+    expected = 1e6 * a.methanol_crossed_mol_s / n_air
+    assert a.co2_ppm == pytest.approx(expected, rel=0.05)
+
+
+def test_qualitative_sensitivity_at_the_centre_point():
+    """Voltage rises with T, F_A and F_M (F_M weakest) over the design ranges."""
+    j = np.array([0.02, 0.04, 0.06])
+
+    def V(T=323.0, C=1.0, FM=4.5, FA=108.7):
+        return solve(T, C, FM, FA, j, P).V_V
+
+    dT = V(T=343.0) - V(T=298.0)
+    dFA = V(FA=140.8) - V(FA=81.2)
+    dFM = V(FM=5.5) - V(FM=3.5)
+    assert np.all(dT > 0.05)
+    assert np.all(dFA > 0.001)
+    assert np.all(dFM > 0.0)
+    assert np.all(np.abs(dFM) < np.abs(dFA)) and np.all(np.abs(dFA) < np.abs(dT))
+    # concentration: falls from 1 to 2 M at light load (crossover), not at 0.25 M
+    # (mass-transport limited, as the paper's Table 2 case 1 is)
+    assert V(C=2.0)[0] < V(C=1.0)[0]
+
+
+def test_vectorised_solve_equals_scalar_simulate():
+    s = solve(X[:5, 0], X[:5, 1], X[:5, 2], X[:5, 3], 0.03, P)
+    for i in range(5):
+        assert s.V_V[i] == pytest.approx(simulate(*X[i], 0.03).V_V, abs=1e-10)
+
+
+def test_step_response_settles_to_the_steady_state():
+    before = dict(zip(("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm"), (323.0, 1.0, 3.5, 93.6)))
+    after = {**before, "F_M_ccm": 5.5, "F_A_sccm": 140.8}
+    t = np.arange(0, 60.01, 0.1)
+    df = step_response(before, after, 0.06, t, 10.0, P)
+    V_before = simulate(*before.values(), 0.06).V_V
+    V_after = simulate(*after.values(), 0.06).V_V
+    assert abs(V_after - V_before) > 0.003
+    assert np.allclose(df["V_V"][t < 10.0], V_before, atol=1e-12)
+    assert df["V_V"].iloc[-1] == pytest.approx(V_after, abs=1e-6)
+    # flow steps settle within 5 s (paper Sec. 4.2): 95 % of the change by t_step + 5 s
+    frac = (df["V_V"] - V_before) / (V_after - V_before)
+    assert frac[(t >= 15.0)].min() > 0.95
+    assert frac[(t > 10.0) & (t < 10.3)].max() < 0.5
+    # commanded columns switch at the step, effective ones lag
+    assert (df["F_A_sccm"][t >= 10.0] == 140.8).all()
+    assert df["F_A_sccm_eff"][(t > 10.0) & (t < 10.2)].max() < 100.0
+
+
+def test_concentration_step_has_a_transport_delay():
+    before = {"T_K": 323.0, "C_M_mol_L": 1.0, "F_M_ccm": 4.5, "F_A_sccm": 108.7}
+    after = {**before, "C_M_mol_L": 0.5}
+    dyn = DynamicsParameters()
+    delay = dyn.feed_volume_cm3 / (4.5 / 60.0)
+    t = np.arange(0.0, 400.0, 0.5)
+    df = step_response(before, after, 0.04, t, 10.0, P, dyn)
+    V0 = simulate(*before.values(), 0.04).V_V
+    assert np.allclose(df["V_V"][t <= 10.0 + delay], V0, atol=1e-12)
+    assert df["V_V"].iloc[-1] == pytest.approx(simulate(*after.values(), 0.04).V_V, abs=1e-5)
+
+
+def test_polarization_curve_is_fast_enough():
+    import time
+
+    polarization_curve(*CENTRE, J)  # warm up
+    t0 = time.perf_counter()
+    for _ in range(5):
+        polarization_curve(*CENTRE, J)
+    per_curve = (time.perf_counter() - t0) / 5
+    assert per_curve < 0.1  # target 20 ms (benchmarks/bench_bench.py); slack for shared CI
