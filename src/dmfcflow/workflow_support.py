@@ -1,9 +1,10 @@
 """Glue shared by the thin scripts in ``workflow/scripts``.
 
 ``run(snakemake, main)`` sends the job's output to its ``log:`` file, logs progress
-with timestamps, and calls ``main(snakemake)``. A raised ``DmfcflowError`` (bad input,
-infeasible request that cannot be written as a result) ends the job with its message
-and a non-zero exit; Snakemake then removes the job's half-written outputs.
+with timestamps, and calls ``main(snakemake)``. A raised ``DmfcflowError`` or any
+``ValueError`` (the package's input errors, e.g. ``RawDataError``, derive from it) ends
+the job with its message on stderr, the traceback in the log, and a non-zero exit;
+Snakemake then removes the job's half-written outputs.
 """
 
 from __future__ import annotations
@@ -43,8 +44,10 @@ def run(snakemake, main) -> None:
     with contextlib.redirect_stdout(stream), contextlib.redirect_stderr(stream):
         try:
             main(snakemake)
-        except DmfcflowError as err:
-            logging.getLogger("dmfcflow").error("%s", err)
+        except (DmfcflowError, ValueError) as err:
+            logging.getLogger("dmfcflow").error(
+                "%s", err, exc_info=not isinstance(err, DmfcflowError)
+            )
             stream.flush()
             if path:
                 print(f"dmfcflow: {err}", file=sys.__stderr__)

@@ -6,7 +6,7 @@ import pandas as pd
 
 from dmfcflow import efficiency
 from dmfcflow.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
-from dmfcflow.crossover import CrossoverError, CrossoverModel
+from dmfcflow.crossover import CrossoverModel
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -16,10 +16,7 @@ def main(snakemake):
     prm = snakemake.params
     curves_path = str(snakemake.input.curves)
     curves = pd.read_csv(curves_path)
-    try:
-        crossover = CrossoverModel.from_json(snakemake.input.crossover)
-    except CrossoverError as err:
-        raise DmfcflowError(str(err)) from err
+    crossover = CrossoverModel.from_json(snakemake.input.crossover)
     try:
         table = efficiency.efficiency_along_curves(
             curves, crossover, prm.LHV_kJ_mol, table=curves_path

@@ -3,10 +3,10 @@
 import logging
 
 from dmfcflow import efficiency
-from dmfcflow.crossover import CrossoverError, CrossoverModel
+from dmfcflow.crossover import CrossoverModel
 from dmfcflow.model import cell_voltage
 from dmfcflow.parameters import load_parameter_set
-from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.rawdata import load_raw
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -14,18 +14,12 @@ log = logging.getLogger("dmfcflow.analysis")
 
 def main(snakemake):
     prm = snakemake.params
-    try:
-        raw = load_raw(prm.raw_dir)
-    except RawDataError as err:
-        raise DmfcflowError(str(err)) from err
+    raw = load_raw(prm.raw_dir)
     try:
         p = load_parameter_set(str(snakemake.input.coefficients))
     except ValueError as err:
         raise DmfcflowError(f"{snakemake.input.coefficients}: {err}") from err
-    try:
-        crossover = CrossoverModel.from_json(snakemake.input.crossover)
-    except CrossoverError as err:
-        raise DmfcflowError(str(err)) from err
+    crossover = CrossoverModel.from_json(snakemake.input.crossover)
 
     def voltage(j, T, C, F_M, F_A):
         return cell_voltage(j, T, C, F_M, F_A, p)

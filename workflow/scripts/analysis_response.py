@@ -3,7 +3,7 @@
 import logging
 
 from dmfcflow import response
-from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.rawdata import load_raw
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -11,10 +11,7 @@ log = logging.getLogger("dmfcflow.analysis")
 
 def main(snakemake):
     prm = snakemake.params
-    try:
-        raw = load_raw(prm.raw_dir)
-    except RawDataError as err:
-        raise DmfcflowError(str(err)) from err
+    raw = load_raw(prm.raw_dir)
     try:
         table = response.response_table(
             raw.steps,

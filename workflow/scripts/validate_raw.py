@@ -2,16 +2,13 @@
 
 import logging
 
-from dmfcflow.rawdata import RawDataError, format_summary, load_raw, summarize
-from dmfcflow.workflow_support import DmfcflowError, run, write_json
+from dmfcflow.rawdata import format_summary, load_raw, summarize
+from dmfcflow.workflow_support import run, write_json
 
 
 def main(snakemake):
     raw_dir = snakemake.params.raw_dir
-    try:
-        raw = load_raw(raw_dir)
-    except RawDataError as err:
-        raise DmfcflowError(str(err)) from None
+    raw = load_raw(raw_dir)
     summary = summarize(raw)
     logging.getLogger("dmfcflow.validate").info("%s", format_summary(summary))
     write_json(summary, snakemake.output[0])
