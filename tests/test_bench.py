@@ -15,6 +15,7 @@ from dmfcflow.bench.calibration import design_points
 from dmfcflow.bench.cell import segment_properties, segment_voltage
 from dmfcflow.bench.channel import POLARIZATION_COLUMNS
 from dmfcflow.bench.dynamics import DynamicsParameters, step_response
+from dmfcflow.constants import FARADAY_C_MOL
 
 P = load_bench_parameters()
 X = design_points()
@@ -37,7 +38,7 @@ def test_methanol_mass_balance_closes(design_curves):
     assert ok.sum() > 1500
     assert rel.max() <= 1e-9
     # and the consumption is the Faraday current of the segments
-    F = 96485.33212
+    F = FARADAY_C_MOL  # C/mol, CODATA via scipy.constants
     consumed = s.j_local_A_cm2.mean(axis=-1) * P.active_area_cm2 / (6 * F)
     np.testing.assert_allclose(s.methanol_consumed_mol_s[ok], consumed[ok], rtol=1e-12, atol=1e-20)
 

@@ -18,12 +18,6 @@ import yaml
 
 #: Reference temperature of every Arrhenius law of the bench (K).
 T_REF_K = 323.15
-#: Faraday constant (C/mol), CODATA 2018.
-FARADAY_C_MOL = 96485.33212
-#: Molar gas constant (J/(mol K)), CODATA 2018.
-R_J_MOL_K = 8.314462618
-#: Molar volume of an ideal gas at 0 degC, 1 atm (cm3/mol): the "standard" of sccm.
-MOLAR_VOLUME_CM3_MOL = 22413.97
 
 
 class BenchParameterError(ValueError):
