@@ -1,0 +1,114 @@
+# Stage 4: staged regression of the semi-empirical model (SPEC §5.4, paper Sec. 2.2 and
+# 4.1), the crossover sub-model, and the choice of the coefficient set every later
+# stage uses (config model.coefficients: fitted | published).
+
+
+rule fit_model:
+    input:
+        # first: the bench's truth file, when the data came from the bench (comparison only)
+        unpack(
+            lambda wildcards: (
+                {"truth": raw_file("bench_truth", "json")}
+                if Path(raw_file("bench_truth", "json")).is_file()
+                else {}
+            )
+        ),
+        validated=VALIDATED,
+        compensated="results/preprocess/polarization_compensated.csv",
+        hfr=raw_file("hfr"),
+    output:
+        coefficients="results/fit/coefficients.csv",
+        summary="results/fit/fit_summary.json",
+        residuals="results/fit/residuals.csv",
+        parity=report(
+            "results/fit/parity.png",
+            caption="../report/fit_parity.rst",
+            category="4 Model fit",
+        ),
+        runs=report(
+            "results/fit/runs.png",
+            caption="../report/fit_runs.rst",
+            category="4 Model fit",
+        ),
+        validation=report(
+            "results/fit/validation.png",
+            caption="../report/fit_validation.rst",
+            category="4 Model fit",
+        ),
+    log:
+        "logs/fit/fit_model.log",
+    benchmark:
+        "logs/fit/fit_model.benchmark.tsv"
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        raw_dir=lambda wildcards, input: str(Path(input.hfr).parent),
+        published_set=config["model"]["published_set"],
+        V_th_V=config["model"]["V_th_V"],
+        bounds=config["bounds"],
+        n_starts=config["fit"]["n_starts"],
+        n_screened_starts=config["fit"]["n_screened_starts"],
+        n_screen=config["fit"]["n_screen"],
+        cv_folds=config["fit"]["cv_folds"],
+        cv_n_starts=config["fit"]["cv_n_starts"],
+        seed=config["fit"]["seed"],
+        max_nfev=config["fit"]["max_nfev"],
+        train_purposes=config["fit"]["train_purposes"],
+        validation_purposes=config["fit"]["validation_purposes"],
+        box_grid_points=config["fit"]["box_grid_points"],
+        box_j_A_cm2=config["fit"]["box_j_A_cm2"],
+    script:
+        "../scripts/fit_model.py"
+
+
+rule fit_crossover:
+    input:
+        validated=VALIDATED,
+        compensated="results/preprocess/polarization_compensated.csv",
+        cell=raw_file("cell", "yaml"),
+    output:
+        model="results/fit/crossover.json",
+        figure=report(
+            "results/fit/crossover.png",
+            caption="../report/fit_crossover.rst",
+            category="4 Model fit",
+        ),
+    log:
+        "logs/fit/fit_crossover.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        raw_dir=lambda wildcards, input: str(Path(input.cell).parent),
+        train_purposes=config["fit"]["train_purposes"],
+    script:
+        "../scripts/fit_crossover.py"
+
+
+rule select_coefficients:
+    input:
+        # the fit's table only when it is the active set (model.coefficients: fitted)
+        unpack(
+            lambda wildcards: (
+                {"fitted": rules.fit_model.output.coefficients}
+                if config["model"]["coefficients"] == "fitted"
+                else {}
+            )
+        ),
+    output:
+        ACTIVE_COEFFICIENTS,
+    log:
+        "logs/fit/select_coefficients.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        choice=config["model"]["coefficients"],
+        published_set=config["model"]["published_set"],
+    script:
+        "../scripts/fit_select_coefficients.py"
+
+
+STAGE_TARGETS["fit"] = [
+    *rules.fit_model.output,
+    *rules.fit_crossover.output,
+    ACTIVE_COEFFICIENTS,
+]

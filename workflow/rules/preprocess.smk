@@ -1,0 +1,42 @@
+# Stage 3: degradation compensation (SPEC §5.3, paper Sec. 2.2). The degradation runs'
+# voltages at fixed current densities are regressed on operating hours (statsmodels
+# OLS); every run is compensated to degradation.reference_time_h.
+
+
+rule preprocess_degradation:
+    input:
+        # first: the bench's truth file, when the data came from the bench (comparison only)
+        unpack(
+            lambda wildcards: (
+                {"truth": raw_file("bench_truth", "json")}
+                if Path(raw_file("bench_truth", "json")).is_file()
+                else {}
+            )
+        ),
+        validated=VALIDATED,
+        runs=raw_file("runs"),
+        polarization=raw_file("polarization"),
+    output:
+        fit="results/preprocess/degradation_fit.csv",
+        summary="results/preprocess/degradation_summary.json",
+        compensated="results/preprocess/polarization_compensated.csv",
+        figure=report(
+            "results/preprocess/degradation.png",
+            caption="../report/degradation.rst",
+            category="3 Degradation",
+        ),
+    log:
+        "logs/preprocess/preprocess_degradation.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        raw_dir=lambda wildcards, input: str(Path(input.runs).parent),
+        reference_time_h=config["degradation"]["reference_time_h"],
+        j_A_cm2=config["degradation"]["j_A_cm2"],
+        slope_model=config["degradation"]["slope_model"],
+        alpha=config["degradation"]["alpha"],
+    script:
+        "../scripts/preprocess_degradation.py"
+
+
+STAGE_TARGETS["preprocess"] = list(rules.preprocess_degradation.output)

@@ -1,0 +1,61 @@
+"""Degradation regression and compensation (rule preprocess_degradation)."""
+
+import json
+import logging
+from pathlib import Path
+
+from dmfcflow.degradation import (
+    DegradationError,
+    compensate,
+    curve_readings,
+    degradation_run_ids,
+    fit_degradation,
+    plot_degradation,
+)
+from dmfcflow.plotting import savefig
+from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
+
+log = logging.getLogger("dmfcflow.preprocess")
+
+
+def main(snakemake):
+    p = snakemake.params
+    try:
+        raw = load_raw(p.raw_dir)
+    except RawDataError as err:
+        raise DmfcflowError(str(err)) from None
+    try:
+        run_ids = degradation_run_ids(raw.runs)
+        readings = curve_readings(raw.polarization, run_ids, p.j_A_cm2)
+        fit = fit_degradation(readings, alpha=p.alpha, slope_model=p.slope_model)
+        table = compensate(raw.polarization, raw.runs, fit, p.reference_time_h)
+    except DegradationError as err:
+        raise DmfcflowError(f"{p.raw_dir}: degradation (config degradation.*): {err}") from None
+    summary = fit.summary() | {
+        "reference_time_h": p.reference_time_h,
+        "degradation_runs": run_ids,
+        "j_A_cm2": list(p.j_A_cm2),
+        "max_abs_compensation_V": float((table["V_comp_V"] - table["V_V"]).abs().max()),
+    }
+    truth_file = Path(p.raw_dir) / "bench_truth.json"
+    if truth_file.is_file():  # data from the virtual bench: compare with the true rate
+        true_rate = json.loads(truth_file.read_text()).get("degradation", {}).get("rate_V_h")
+        if true_rate:
+            summary["bench_truth_rate_V_h"] = float(true_rate)
+            summary["rate_relative_error"] = -fit.common_slope_V_h / float(true_rate) - 1.0
+    log.info(
+        "common slope %.4f +- %.4f mV/h; trend-in-j p = %.3g, per-j p = %.3g -> %s slope",
+        1e3 * fit.common_slope_V_h,
+        1e3 * fit.common_slope_se_V_h,
+        fit.trend_p_value,
+        fit.interaction_p_value,
+        fit.method,
+    )
+    write_csv(fit.table, snakemake.output.fit)
+    write_json(summary, snakemake.output.summary)
+    write_csv(table, snakemake.output.compensated)
+    savefig(plot_degradation(readings, fit, table), snakemake.output.figure)
+
+
+run(snakemake, main)
