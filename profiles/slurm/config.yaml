@@ -17,7 +17,7 @@ default-resources:
   cpus_per_task: 1
 set-resources:
   # The optimisers and the fit are the long steps; everything else takes seconds.
-  fit_semi_empirical_model:
+  fit_model:
     runtime: 30
     mem_mb: 4000
   strategy_regular:
@@ -31,3 +31,5 @@ set-resources:
     runtime: 20
   render_campaign_report:
     runtime: 20
+  bench_calibrate:
+    runtime: 30
