@@ -1,0 +1,382 @@
+"""Deterministic reference solutions that certify the GA/PSO strategies.
+
+* Regular: the best points of a dense grid over the bounds (``n`` points per axis), each
+  polished with scipy (bounded Nelder-Mead on the minimax deviation, then SLSQP on its
+  smooth epigraph form ``min t s.t. -t <= dev_i <= t``); the best result is the reference.
+* Adaptive: greedy interval covering on the current-density grid, which is optimal for
+  the number of sections whenever "a section [j_i, j_k] can be held in the band" is
+  monotone in k (it is). ``grid_exact`` is the exact minimum over the candidate grid;
+  the reference schedule lets each greedy step reach further with the regular
+  reference's grid + polish on the section (``min_x max |dev| <= a``, bisection on k).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import minimize
+
+from .adaptive import assemble_adaptive, section_record
+from .problems import (
+    DecisionBounds,
+    RegularProblem,
+    Scenario,
+    VoltageFn,
+    deviation_summary,
+    operating_point_dict,
+    relative_deviation,
+)
+
+
+def candidate_grid(bounds: DecisionBounds, n_points: int) -> np.ndarray:
+    """All ``n_points**4`` operating points of an even grid over the bounds, (N, 4)."""
+    if n_points < 2:
+        raise ValueError(f"optimisation.reference_grid_points: need >= 2, got {n_points}")
+    axes = [np.linspace(lo, hi, int(n_points)) for lo, hi in zip(bounds.xl, bounds.xu, strict=True)]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return np.stack([g.ravel() for g in mesh], axis=1)
+
+
+def _batched_voltage(voltage_fn: VoltageFn, X, j, batch: int = 4096):
+    return np.concatenate(
+        [np.asarray(voltage_fn(X[i : i + batch], j)) for i in range(0, len(X), batch)]
+    )
+
+
+def reference_regular(
+    scenario: Scenario,
+    voltage_fn: VoltageFn,
+    bounds: DecisionBounds,
+    *,
+    j_grid_points: int,
+    grid_points: int,
+    n_polish: int = 5,
+) -> dict:
+    """Grid search + scipy polishing of the regular problem; a result dict."""
+    j = scenario.j_grid(j_grid_points)
+    problem = RegularProblem(scenario, voltage_fn, bounds, j)
+    X = candidate_grid(bounds, grid_points)
+    worst, n_nan = [], []
+    for i in range(0, len(X), 4096):
+        w, n = problem.evaluate_points(X[i : i + 4096])
+        worst.append(w)
+        n_nan.append(n)
+    worst = np.concatenate(worst)
+    n_nan = np.concatenate(n_nan)
+    feasible = n_nan == 0
+    out = {"grid_points_per_axis": int(grid_points), "n_candidates": int(len(X))}
+    if not np.any(feasible):
+        out.update(
+            status="infeasible",
+            message="no grid candidate keeps the voltage defined over the whole range",
+            operating_point=None,
+            deviation_pct=deviation_summary([]),
+        )
+        return out
+    order = np.lexsort((np.arange(len(X)), worst))  # stable: ties by grid index
+    starts = [X[i] for i in order[: int(n_polish)] if feasible[i]]
+    grid_best = float(worst[order[0]])
+    best_x, _ = polish_minimax(problem, bounds, starts)
+    dev = deviation_summary(relative_deviation(voltage_fn(best_x[None, :], j)[0], scenario.V_set_V))
+    out.update(
+        status="ok",
+        message=f"grid best {grid_best:.4f} %, polished {dev['max_abs']:.4f} %",
+        operating_point=operating_point_dict(best_x),
+        deviation_pct=dev,
+        grid_best_max_abs_pct=float(grid_best),
+    )
+    return out
+
+
+def polish_minimax(problem: RegularProblem, bounds: DecisionBounds, starts, slsqp: bool = True):
+    """Local polishing of ``max |V - V_set| / V_set`` (%) on ``problem``'s grid.
+
+    From each start (operating points, (4,)): bounded Nelder-Mead, then SLSQP on the
+    epigraph form. Returns the best ``(x, max_abs_pct)``; deterministic.
+    """
+    span = bounds.xu - bounds.xl
+
+    def to_x(u):
+        return bounds.xl + np.clip(u, 0.0, 1.0) * span
+
+    def objective(u):
+        w, n = problem.evaluate_points(to_x(u)[None, :])
+        return float(w[0]) if n[0] == 0 else 1e6
+
+    best_x, best_f = None, np.inf
+    for x0 in starts:
+        u0 = (np.asarray(x0, dtype=float) - bounds.xl) / span
+        f0 = objective(u0)
+        if f0 < best_f:
+            best_f, best_x = f0, to_x(u0)
+        nm = minimize(
+            objective,
+            u0,
+            method="Nelder-Mead",
+            bounds=[(0.0, 1.0)] * 4,
+            options={"xatol": 1e-9, "fatol": 1e-9, "maxiter": 4000},
+        )
+        u1 = np.clip(nm.x, 0.0, 1.0)
+        if slsqp:
+            u1 = _slsqp_epigraph(problem, to_x, u1, objective(u1))
+        f1 = objective(u1)
+        if f1 < best_f:
+            best_f, best_x = f1, to_x(u1)
+    return best_x, best_f
+
+
+def _slsqp_epigraph(problem: RegularProblem, to_x, u0, f0):
+    """SLSQP on ``min t s.t. t - |dev_i| >= 0`` (two smooth sets); returns the better u."""
+    V_set = problem.scenario.V_set_V
+
+    def dev(z):
+        V = problem.voltage_fn(to_x(z[:4])[None, :], problem.j_grid)[0]
+        d = relative_deviation(V, V_set) * 100.0
+        return np.where(np.isfinite(d), d, 1e6)
+
+    z0 = np.append(u0, f0)
+    res = minimize(
+        lambda z: z[4],
+        z0,
+        method="SLSQP",
+        bounds=[(0.0, 1.0)] * 4 + [(0.0, None)],
+        constraints=[
+            {"type": "ineq", "fun": lambda z: z[4] - dev(z)},
+            {"type": "ineq", "fun": lambda z: z[4] + dev(z)},
+        ],
+        options={"maxiter": 200, "ftol": 1e-12},
+    )
+    u1 = np.clip(res.x[:4], 0.0, 1.0)
+    w1, n1 = problem.evaluate_points(to_x(u1)[None, :])
+    return u1 if n1[0] == 0 and w1[0] < f0 else u0
+
+
+def in_band_matrix(scenario: Scenario, V) -> np.ndarray:
+    """Boolean (N, m): candidate within the band (and defined) at each grid point."""
+    dev = np.abs(relative_deviation(V, scenario.V_set_V))
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(dev) & (dev <= scenario.band)
+
+
+def run_ends(inband: np.ndarray) -> np.ndarray:
+    """``end[c, i]``: last index of the in-band run of candidate c starting at i (i - 1 if out)."""
+    N, m = inband.shape
+    end = np.empty((N, m), dtype=int)
+    after = np.full(N, m - 1)  # end of the run starting at i + 1 (m - 1 past the grid)
+    for i in range(m - 1, -1, -1):
+        end[:, i] = np.where(inband[:, i], np.maximum(after, i), i - 1)
+        after = end[:, i]
+    return end
+
+
+def greedy_cover(inband: np.ndarray, tie_score=None):
+    """Fewest sections covering grid indices 0..m-1 (shared switch points).
+
+    Returns ``(sections, fail_index)`` where sections are ``(candidate, i_start, i_end)``
+    and ``fail_index`` is the first grid index that cannot be reached (None if covered).
+    ``tie_score(c, i_start, i_end)`` (vectorised over c) breaks ties in reach.
+    """
+    N, m = inband.shape
+    end = run_ends(inband)
+    sections = []
+    i = 0
+    while i < m - 1:
+        reach = end[:, i]
+        best = int(reach.max())
+        if best <= i:
+            fail = 0 if (i == 0 and not inband[:, 0].any()) else i + 1
+            return sections, fail
+        cands = np.flatnonzero(reach == best)
+        if tie_score is not None and cands.size > 1:
+            score = tie_score(cands, i, best)
+            cands = cands[np.lexsort((cands, score))]
+        sections.append((int(cands[0]), i, best))
+        i = best
+    return sections, None
+
+
+def reference_adaptive(
+    scenario: Scenario,
+    voltage_fn: VoltageFn,
+    bounds: DecisionBounds,
+    *,
+    j_grid_points: int,
+    grid_points: int,
+    w1: float,
+    w2: float,
+    polish: bool = True,
+    n_polish: int = 3,
+) -> dict:
+    """Smallest number of sections: greedy covering on the current-density grid.
+
+    ``grid_exact``: the exact minimum over the candidate grid (``grid_points**4``
+    operating points), ties broken by the eq.-2 objective. With ``polish`` (default) the
+    reach of each greedy step is extended beyond the grid candidates: the largest end k
+    (bisection) for which some operating point keeps every grid point of [j_i, j_k] in
+    the band, found as ``min_x max |dev|`` over the section (grid start + scipy polish,
+    :func:`polish_minimax`). Feasibility of a section is monotone in its end, so greedy
+    stays optimal for the count; this schedule is the reference.
+    """
+    j = scenario.j_grid(j_grid_points)
+    X = candidate_grid(bounds, grid_points)
+    V = _batched_voltage(voltage_fn, X, j)
+    inband = in_band_matrix(scenario, V)
+
+    def tie_score(c, i0, i1):
+        return w1 * (V[c, i0] - V[c, i1]) + w2 / (j[i1] - j[i0])
+
+    cover, grid_fail = greedy_cover(inband, tie_score)
+    grid_sections = [section_record(X[c], j, a, b, voltage_fn) for c, a, b in cover]
+    grid_exact = {
+        "status": "ok" if grid_fail is None else "infeasible",
+        "n_sections": len(grid_sections),
+        "n_adjustments": max(len(grid_sections) - 1, 0),
+        "infeasible_at_j_A_cm2": None if grid_fail is None else float(j[grid_fail]),
+        "covered_to_j_A_cm2": grid_sections[-1]["j_end_A_cm2"] if grid_sections else None,
+    }
+    if polish:
+        sections, fail = _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish)
+    else:
+        sections, fail = grid_sections, grid_fail
+    out = {
+        "scenario": scenario.name,
+        "algorithm": "reference",
+        "strategy": "adaptive",
+        "grid_points_per_axis": int(grid_points),
+        "n_candidates": int(len(X)),
+        "polished": bool(polish),
+        "grid_exact": grid_exact,
+    }
+    infeasible_at = None if fail is None else float(j[fail])
+    return assemble_adaptive(out, sections, scenario, voltage_fn, j, infeasible_at)
+
+
+def _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish):
+    """Greedy covering whose steps reach as far as grid start + polishing allows."""
+    m = j.size
+    band_pct = scenario.band_pct
+    with np.errstate(invalid="ignore"):
+        dev = np.abs(relative_deviation(V, scenario.V_set_V)) * 100.0
+    dev = np.where(np.isfinite(dev), dev, np.inf)
+    sections = []
+    i = 0
+    while i < m - 1:
+        run = np.maximum.accumulate(dev[:, i:], axis=1)  # run[c, t]: worst over i..i+t
+        grid_min = run.min(axis=0)  # non-decreasing in t
+
+        def section_x(k, run=run, grid_min=grid_min, i=i):
+            """An operating point keeping [j_i, j_k] in the band, or None."""
+            t = k - i
+            best_c = int(np.lexsort((np.arange(len(X)), run[:, t]))[0])
+            if grid_min[t] <= band_pct:
+                return X[best_c]
+            order = np.lexsort((np.arange(len(X)), run[:, t]))[: int(n_polish)]
+            order = [c for c in order if np.isfinite(run[c, t])]
+            if not order:
+                return None
+            problem = RegularProblem(scenario, voltage_fn, bounds, j[i : k + 1])
+            x, f = polish_minimax(problem, bounds, [X[c] for c in order], slsqp=False)
+            return x if f <= band_pct else None
+
+        lo = i + int(np.sum(grid_min <= band_pct)) - 1  # furthest end the grid reaches
+        lo = max(lo, i)
+        best_x = section_x(lo) if lo > i else None
+        hi = m - 1
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            x = section_x(mid)
+            if x is not None:
+                lo, best_x = mid, x
+            else:
+                hi = mid - 1
+        if lo <= i or best_x is None:
+            fail = 0 if (i == 0 and section_x(0) is None) else i + 1
+            return sections, fail
+        sections.append(section_record(best_x, j, i, lo, voltage_fn))
+        i = lo
+    return sections, None
+
+
+def certify(
+    regular: dict[str, dict],
+    adaptive: dict[str, dict],
+    ref_regular: dict,
+    ref_adaptive: dict,
+    tolerance_rel: float = 0.01,
+) -> dict:
+    """Gaps of each algorithm's strategies to the references, and whether targets are met.
+
+    ``regular`` / ``adaptive`` map algorithm name to its strategy dict. Regular target:
+    ``max_abs`` deviation within ``tolerance_rel`` (relative) of the reference. Adaptive
+    target: no more adjustments than the reference's minimal count (when both are
+    feasible), and feasible whenever the reference is.
+    """
+    ref_dev = ref_regular["deviation_pct"]["max_abs"]
+    algos = {}
+    for name in sorted(set(regular) | set(adaptive)):
+        entry: dict = {}
+        reg = regular.get(name)
+        if reg is not None:
+            dev = reg["deviation_pct"]["max_abs"]
+            gap = (
+                (dev - ref_dev) / ref_dev
+                if (ref_dev and np.isfinite(ref_dev) and dev is not None and np.isfinite(dev))
+                else float("nan")
+            )
+            entry["regular"] = {
+                "max_abs_pct": dev,
+                "reference_max_abs_pct": ref_dev,
+                "gap_rel": gap,
+                "gap_pct_points": dev - ref_dev if np.isfinite(gap) else float("nan"),
+                "within_tolerance": bool(np.isfinite(gap) and gap <= tolerance_rel),
+            }
+        ada = adaptive.get(name)
+        if ada is not None:
+            entry["adaptive"] = _adaptive_gap(ada, ref_adaptive)
+        algos[name] = entry
+    return {
+        "scenario": ref_adaptive["scenario"],
+        "tolerance_rel": tolerance_rel,
+        "reference": {"regular": ref_regular, "adaptive": ref_adaptive},
+        "algorithms": algos,
+        "all_targets_met": bool(
+            all(
+                e.get("regular", {}).get("within_tolerance", True)
+                and e.get("adaptive", {}).get("minimal") is not False
+                for e in algos.values()
+            )
+        ),
+    }
+
+
+def _covered_to(strategy: dict) -> float | None:
+    return strategy["sections"][-1]["j_end_A_cm2"] if strategy["sections"] else None
+
+
+def _adaptive_gap(ada: dict, ref: dict) -> dict:
+    """Adjustment count and coverage of one adaptive strategy against the reference.
+
+    ``minimal`` is True when the strategy needs no more adjustments than the reference
+    (or is feasible where the grid reference is not), False when it needs more or fails
+    where the reference succeeds, and None when both are infeasible (no count to match;
+    compare ``covered_to_j_A_cm2``).
+    """
+    ok, ref_ok = ada["status"] == "ok", ref["status"] == "ok"
+    if ok and ref_ok:
+        minimal = bool(ada["n_adjustments"] <= ref["n_adjustments"])
+        extra = int(ada["n_adjustments"] - ref["n_adjustments"])
+    else:
+        minimal = True if ok else (False if ref_ok else None)
+        extra = None
+    return {
+        "status": ada["status"],
+        "n_adjustments": ada["n_adjustments"],
+        "reference_status": ref["status"],
+        "reference_n_adjustments": ref["n_adjustments"],
+        "extra_adjustments": extra,
+        "minimal": minimal,
+        "max_abs_pct": ada["deviation_pct"]["max_abs"],
+        "reference_max_abs_pct": ref["deviation_pct"]["max_abs"],
+        "covered_to_j_A_cm2": _covered_to(ada),
+        "reference_covered_to_j_A_cm2": _covered_to(ref),
+        "grid_exact_n_adjustments": ref.get("grid_exact", {}).get("n_adjustments"),
+    }

@@ -1,0 +1,426 @@
+"""Regular and adaptive strategies on analytic toy models with known answers."""
+
+from __future__ import annotations
+
+import itertools
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dmfcflow.strategy import (
+    DecisionBounds,
+    RegularProblem,
+    Scenario,
+    SectionProblem,
+    certify,
+    reference_adaptive,
+    reference_regular,
+    solve_adaptive,
+    solve_regular,
+)
+from dmfcflow.strategy.curves import CURVE_COLUMNS, strategy_curves
+from dmfcflow.strategy.plant import plant_check, plant_summary
+from dmfcflow.strategy.reference import greedy_cover, run_ends
+
+BOUNDS = DecisionBounds(np.array([298.0, 0.25, 3.5, 81.2]), np.array([343.0, 2.0, 5.5, 140.8]))
+SPAN = BOUNDS.xu - BOUNDS.xl
+BASE = Scenario("toy", V_set_V=0.30, j_min_A_cm2=0.02, j_max_A_cm2=0.06, band_pct=20.0)
+FAST = dict(pop_size=40, n_gen=60, seed=3, j_grid_points=41)
+
+
+def unit(X):
+    """Operating points scaled to [0, 1] per axis."""
+    return (np.asarray(X, dtype=float) - BOUNDS.xl) / SPAN
+
+
+# --- toy 1: known regular optimum -------------------------------------------------------
+CENTRE = np.array([0.3, 0.6, 0.7, 0.4])  # optimum in unit coordinates
+G0, G1 = 2.0, 6.0  # slope (V per A/cm2) at the optimum, growth away from it
+
+
+def toy_linear(X, j):
+    """V = V_set (1 + offset(x)) - g(x) (j - j_mid); offset and slope minimal at CENTRE.
+
+    max |V - V_set| / V_set = |offset| + g * (j_max - j_min) / 2 / V_set, minimal at
+    CENTRE with value G0 * 0.02 / 0.3 = 13.33 %.
+    """
+    u = unit(X)
+    offset = 0.5 * (u[:, 0] - CENTRE[0]) + 0.3 * (u[:, 1] - CENTRE[1])
+    g = G0 + G1 * np.sum((u - CENTRE) ** 2, axis=1)
+    j = np.asarray(j, dtype=float)
+    return 0.30 * (1 + offset[:, None]) - g[:, None] * (j[None, :] - 0.04)
+
+
+F_STAR = G0 * 0.02 / 0.30 * 100.0
+
+
+@pytest.mark.parametrize("algorithm", ["GA", "PSO"])
+def test_regular_finds_known_optimum(algorithm):
+    res = solve_regular(BASE, toy_linear, BOUNDS, algorithm, **FAST)
+    assert res["status"] == "ok"
+    assert res["deviation_pct"]["max_abs"] == pytest.approx(F_STAR, rel=0.01)
+    assert res["deviation_pct"]["max_abs"] >= F_STAR - 1e-9  # cannot beat the optimum
+    u = unit([list(res["operating_point"].values())])[0]
+    assert np.max(np.abs(u - CENTRE)) < 0.06
+    # the deviation range is symmetric at the optimum
+    assert res["deviation_pct"]["min"] == pytest.approx(-res["deviation_pct"]["max"], abs=0.5)
+    hist = res["history"]
+    assert len(hist) == FAST["n_gen"]
+    assert hist[-1]["f_best"] <= hist[0]["f_best"]
+    assert res["n_evaluations"] == hist[-1]["n_evaluations"]
+
+
+def toy_limited(X, j):
+    """toy_linear, undefined (NaN) past a limiting current that grows with u0.
+
+    j_lim = 0.02 + 0.04 * u0 / 0.5: only u0 > 0.5 keeps the whole range defined, so the
+    unconstrained optimum (u0 = 0.3) is infeasible and the answer sits at u0 -> 0.5.
+    """
+    V = toy_linear(X, j)
+    j_lim = 0.02 + 0.04 * unit(X)[:, 0] / 0.5
+    return np.where(np.asarray(j)[None, :] < j_lim[:, None], V, np.nan)
+
+
+def test_nan_is_infeasible_not_a_good_score():
+    problem = RegularProblem(BASE, toy_limited, BOUNDS, BASE.j_grid(41))
+    inside = BOUNDS.xl + np.array([0.3, 0.6, 0.7, 0.4]) * SPAN
+    outside = BOUNDS.xl + np.array([0.8, 0.6, 0.7, 0.4]) * SPAN
+    out = problem.evaluate(np.array([inside, outside]), return_as_dictionary=True)
+    assert out["G"][0, 0] > 0 and out["G"][1, 0] == 0  # NaN points count as violation
+    res = solve_regular(BASE, toy_limited, BOUNDS, "GA", **FAST)
+    assert res["status"] == "ok"
+    u0 = unit([list(res["operating_point"].values())])[0, 0]
+    assert u0 >= 0.5
+    # constrained optimum: u0 = 0.5 on the boundary
+    u = CENTRE.copy()
+    u[0] = 0.5
+    x = BOUNDS.xl + u * SPAN
+    best = np.abs(toy_linear(x[None, :], BASE.j_grid(41)) / 0.3 - 1).max() * 100
+    assert res["deviation_pct"]["max_abs"] <= best * 1.02
+    assert np.isfinite(
+        toy_limited(np.array([list(res["operating_point"].values())]), BASE.j_grid(41))
+    ).all()
+
+
+def test_regular_infeasible_when_nothing_is_defined():
+    def never(X, j):
+        return np.full((len(X), len(j)), np.nan)
+
+    res = solve_regular(BASE, never, BOUNDS, "PSO", **dict(FAST, n_gen=3))
+    assert res["status"] == "infeasible"
+    assert "limiting current" in res["message"]
+
+
+# --- toy 2: every curve holds the band over at most a fixed width ------------------------
+WINDOW = 0.019  # A/cm2; on the 81-point grid (step 0.0005) at most 37 steps per section
+
+
+def make_toy_window(width):
+    """Straight lines through the band: V = V_set (1 + a) at j = p(x), V_set (1 - a) at
+    p + width; p(x) = 0.005 + 0.06 u0. Away from u1 = 0.5 the line is steeper (the
+    deviation is scaled by 1 + 5 (u1 - 0.5)^2), so no section is wider than ``width``.
+    """
+
+    def toy(X, j):
+        u = unit(X)
+        p = 0.005 + 0.06 * u[:, 0]
+        a = 0.2
+        t = (np.asarray(j)[None, :] - p[:, None]) / width
+        steep = 1.0 + 5.0 * (u[:, 1] - 0.5)[:, None] ** 2
+        return 0.30 * (1 + (a - 2 * a * t) * steep)
+
+    return toy
+
+
+# covering [0.02, 0.06] on the 81-point grid needs 3 sections (2 adjustments)
+toy_window = make_toy_window(WINDOW)
+
+
+def _check_schedule(res, scenario, voltage_fn, n_points):
+    sections = res["sections"]
+    assert sections[0]["j_start_A_cm2"] == pytest.approx(scenario.j_min_A_cm2)
+    assert sections[-1]["j_end_A_cm2"] == pytest.approx(scenario.j_max_A_cm2)
+    for a, b in itertools.pairwise(sections):
+        assert b["j_start_A_cm2"] == a["j_end_A_cm2"]  # no gap, no overlap
+    j = scenario.j_grid(n_points)
+    for sec in sections:
+        assert sec["j_end_A_cm2"] > sec["j_start_A_cm2"]
+        mask = (j >= sec["j_start_A_cm2"] - 1e-12) & (j <= sec["j_end_A_cm2"] + 1e-12)
+        x = np.array([list(sec["operating_point"].values())])
+        dev = np.abs(voltage_fn(x, j[mask])[0] / scenario.V_set_V - 1) * 100
+        assert np.all(dev <= scenario.band_pct + 1e-9)  # on every grid point, not only ends
+        V_ends = voltage_fn(x, [sec["j_start_A_cm2"], sec["j_end_A_cm2"]])[0]
+        assert [sec["V_start_V"], sec["V_end_V"]] == pytest.approx(V_ends)
+    assert res["n_adjustments"] == len(sections) - 1
+    assert res["deviation_pct"]["max_abs"] <= scenario.band_pct + 1e-9
+
+
+@pytest.mark.parametrize("algorithm", ["GA", "PSO"])
+def test_adaptive_covers_range_in_band_with_minimal_sections(algorithm):
+    opts = dict(FAST, j_grid_points=81)
+    res = solve_adaptive(BASE, toy_window, BOUNDS, algorithm, **opts, w1=1.0, w2=0.01)
+    assert res["status"] == "ok" and res["infeasible_at_j_A_cm2"] is None
+    _check_schedule(res, BASE, toy_window, 81)
+    ref = reference_adaptive(
+        BASE, toy_window, BOUNDS, j_grid_points=81, grid_points=21, w1=1, w2=0.01
+    )
+    assert ref["status"] == "ok"
+    _check_schedule(ref, BASE, toy_window, 81)
+    assert ref["n_adjustments"] == 2  # ceil(80 steps / 37 steps) - 1
+    assert res["n_adjustments"] == 2
+
+
+def test_polished_reference_beats_a_coarse_candidate_grid():
+    # 29 grid steps per section at most: 3 sections (2 adjustments) cover the 80 steps,
+    # but only with well-placed sections, which an 11-point candidate grid cannot place
+    toy = make_toy_window(0.0149)
+    opts = dict(j_grid_points=81, grid_points=11, w1=1.0, w2=0.01)
+    ref = reference_adaptive(BASE, toy, BOUNDS, **opts)
+    assert ref["grid_exact"]["n_adjustments"] > 2
+    assert ref["status"] == "ok" and ref["n_adjustments"] == 2
+    _check_schedule(ref, BASE, toy, 81)
+    coarse = reference_adaptive(BASE, toy, BOUNDS, **opts, polish=False)
+    assert coarse["n_adjustments"] == ref["grid_exact"]["n_adjustments"]
+
+
+def test_band_is_checked_inside_the_section_not_only_at_its_ends():
+    def bump(X, j):
+        # in band at both ends of [0.02, 0.06], 50 % above V_set in the middle
+        j = np.asarray(j, dtype=float)[None, :]
+        return 0.30 * (1 + 2.0 * np.sin(np.pi * (j - 0.02) / 0.04)) + 0 * X[:, :1]
+
+    j = BASE.j_grid(41)
+    problem = SectionProblem(BASE, bump, BOUNDS, j, i0=0, w1=1.0, w2=0.01)
+    z = np.append(BOUNDS.xl, 1.0)[None, :]  # the whole range in one section
+    F, G, i_end = problem.evaluate_sections(z)
+    assert i_end[0] == 40
+    assert abs(bump(z, j[[0, 40]])[0] / 0.3 - 1).max() < 0.2  # ends are in band
+    assert G[0] > 0  # ... but the section is not
+
+
+def toy_sagging(X, j):
+    """Curves that fall far below V_set (1 - a) beyond j = 0.05 A/cm2 whatever x is."""
+    u = unit(X)
+    j = np.asarray(j, dtype=float)[None, :]
+    level = 0.30 * (1 + 0.2 * (u[:, :1] - 0.5))
+    return np.where(j <= 0.05, level, level - 0.1 - 10.0 * (j - 0.05))
+
+
+def test_infeasible_scenario_gives_infeasible_result():
+    scenario = Scenario("sag", 0.30, 0.02, 0.06, 5.0)
+    res = solve_adaptive(scenario, toy_sagging, BOUNDS, "GA", **FAST, w1=1.0, w2=0.01)
+    assert res["status"] == "infeasible"
+    j = scenario.j_grid(FAST["j_grid_points"])
+    # the band fails just past 0.05 A/cm2: the first grid point beyond it is 0.051
+    assert res["infeasible_at_j_A_cm2"] == pytest.approx(0.051)
+    assert res["infeasible_at_j_A_cm2"] in j
+    assert "cannot be met at j = 0.05" in res["message"]
+    assert res["sections"] and res["sections"][-1]["j_end_A_cm2"] < res["infeasible_at_j_A_cm2"]
+    ref = reference_adaptive(
+        scenario, toy_sagging, BOUNDS, j_grid_points=41, grid_points=5, w1=1, w2=0.01
+    )
+    assert ref["status"] == "infeasible"
+    assert ref["infeasible_at_j_A_cm2"] == pytest.approx(res["infeasible_at_j_A_cm2"])
+    cert = certify(
+        {},
+        {"GA": res},
+        reference_regular(scenario, toy_sagging, BOUNDS, j_grid_points=41, grid_points=5),
+        ref,
+    )
+    assert cert["algorithms"]["GA"]["adaptive"]["minimal"] is None  # no count to match
+
+
+def test_infeasible_at_j_min_itself():
+    scenario = Scenario("high", 2.0, 0.02, 0.06, 5.0)  # V_set far above every curve
+    res = solve_adaptive(scenario, toy_sagging, BOUNDS, "PSO", **dict(FAST, n_gen=5), w1=1, w2=0.01)
+    assert res["status"] == "infeasible"
+    assert res["infeasible_at_j_A_cm2"] == pytest.approx(0.02)
+    assert res["sections"] == [] and res["n_adjustments"] == 0
+
+
+@pytest.mark.parametrize("strategy", ["regular", "adaptive"])
+def test_same_seed_same_strategy(strategy):
+    def once(seed):
+        opts = dict(FAST, seed=seed, n_gen=15)
+        if strategy == "regular":
+            res = solve_regular(BASE, toy_linear, BOUNDS, "GA", **opts)
+        else:
+            res = solve_adaptive(BASE, toy_window, BOUNDS, "PSO", **opts, w1=1, w2=0.01)
+        return json.dumps(res, sort_keys=True)
+
+    assert once(7) == once(7)
+    assert once(7) != once(8)
+
+
+# --- reference search ----------------------------------------------------------------
+
+
+def _bfs_min_sections(inband):
+    """Fewest sections by breadth-first search over start indices (brute force)."""
+    m = inband.shape[1]
+    end = run_ends(inband)
+    frontier, seen, depth = {0}, {0}, 0
+    while frontier:
+        if m - 1 in frontier:
+            return depth
+        nxt = set()
+        for i in frontier:
+            for c in range(inband.shape[0]):
+                for k in range(i + 1, end[c, i] + 1):
+                    if k not in seen:
+                        seen.add(k)
+                        nxt.add(k)
+        frontier, depth = nxt, depth + 1
+    return None
+
+
+def test_greedy_cover_is_optimal_against_brute_force():
+    rng = np.random.default_rng(0)
+    checked = 0
+    for _ in range(300):
+        inband = rng.random((4, 12)) < 0.7
+        sections, fail = greedy_cover(inband)
+        best = _bfs_min_sections(inband)
+        if best is None:
+            assert fail is not None
+        else:
+            checked += 1
+            assert fail is None and len(sections) == best
+            for (_, _a, b), (_, c, _) in itertools.pairwise(sections):
+                assert b == c
+            for cand, a, b in sections:
+                assert inband[cand, a : b + 1].all()
+    assert checked > 50
+
+
+def test_run_ends():
+    b = np.array([[1, 1, 0, 1, 1, 1], [0, 1, 1, 1, 0, 0]], bool)
+    assert run_ends(b).tolist() == [[1, 1, 1, 5, 5, 5], [-1, 3, 3, 3, 3, 4]]
+
+
+def test_reference_regular_finds_known_optimum_and_certifies():
+    ref = reference_regular(BASE, toy_linear, BOUNDS, j_grid_points=41, grid_points=6)
+    assert ref["status"] == "ok"
+    assert ref["deviation_pct"]["max_abs"] == pytest.approx(F_STAR, rel=1e-4)
+    assert ref["grid_best_max_abs_pct"] > ref["deviation_pct"]["max_abs"]  # polishing helped
+    ga = {"deviation_pct": {"max_abs": F_STAR * 1.005}}
+    pso = {"deviation_pct": {"max_abs": F_STAR * 1.02}}
+    ada = reference_adaptive(
+        BASE, toy_window, BOUNDS, j_grid_points=81, grid_points=11, w1=1, w2=0.01
+    )
+    more = dict(ada, n_adjustments=ada["n_adjustments"] + 1)
+    cert = certify({"GA": ga, "PSO": pso}, {"GA": ada, "PSO": more}, ref, ada)
+    assert cert["algorithms"]["GA"]["regular"]["gap_rel"] == pytest.approx(0.005, rel=1e-3)
+    assert cert["algorithms"]["GA"]["regular"]["within_tolerance"]
+    assert not cert["algorithms"]["PSO"]["regular"]["within_tolerance"]
+    assert cert["algorithms"]["GA"]["adaptive"]["minimal"] is True
+    assert cert["algorithms"]["PSO"]["adaptive"]["extra_adjustments"] == 1
+    assert cert["all_targets_met"] is False
+
+
+# --- curves and plant check ----------------------------------------------------------
+
+
+def test_curves_and_plant_check():
+    reg = solve_regular(BASE, toy_linear, BOUNDS, "GA", **dict(FAST, n_gen=10))
+    ada = solve_adaptive(BASE, toy_window, BOUNDS, "GA", **dict(FAST, n_gen=20), w1=1, w2=0.01)
+    cases = {"case_1": {"T_K": 323.0, "C_M_mol_L": 0.25, "F_M_ccm": 4.0, "F_A_sccm": 81.2}}
+    curves = strategy_curves([ada, reg], cases, BASE, toy_window, 41)
+    assert tuple(curves.columns) == CURVE_COLUMNS
+    assert set(curves["strategy"]) == {"regular", "adaptive", "case_1"}
+    assert set(curves.loc[curves["strategy"] == "case_1", "algorithm"]) == {"none"}
+    adaptive = curves[curves["strategy"] == "adaptive"]
+    assert adaptive["section"].nunique() == len(ada["sections"])
+    # every grid point is on the curve; switch points appear in both neighbouring sections
+    assert np.allclose(np.unique(adaptive["j_A_cm2"]), BASE.j_grid(41))
+    assert len(adaptive) == 41 + len(ada["sections"]) - 1
+    dev = (adaptive["V_V"] / 0.3 - 1) * 100
+    assert np.allclose(adaptive["deviation_pct"], dev)
+
+    def plant(x, j):  # the "plant" sits 6 mV above the model and is limited past 0.055
+        V = toy_window(np.atleast_2d(x), j)[0] + 0.006
+        limited = np.asarray(j) > 0.055
+        return np.where(limited, np.nan, V), limited
+
+    check = plant_check([reg, ada], {}, BASE, toy_window, plant, 41)
+    ok = check[~check["plant_limited"]]
+    assert np.allclose(ok["deviation_plant_pct"] - ok["deviation_model_pct"], 0.006 / 0.3 * 100)
+    assert check.loc[check["plant_limited"], "V_plant_V"].isna().all()
+    summary = plant_summary(check, BASE.band_pct).set_index("strategy")
+    j41 = BASE.j_grid(41)
+    limited_points = sum(  # a switch point beyond 0.055 counts for both its sections
+        int(
+            np.sum(
+                (j41 > 0.055)
+                & (j41 >= s["j_start_A_cm2"] - 1e-12)
+                & (j41 <= s["j_end_A_cm2"] + 1e-12)
+            )
+        )
+        for s in ada["sections"]
+    )
+    assert summary.loc["adaptive", "plant_limited_points"] == limited_points
+    assert summary.loc["adaptive", "rms_mismatch_V"] == pytest.approx(0.006)
+    assert isinstance(check, pd.DataFrame)
+
+
+def test_bench_plant_adapter_matches_the_bench():
+    bench = pytest.importorskip("dmfcflow.bench")
+    try:
+        params = bench.load_bench_parameters()
+    except Exception as err:  # noqa: BLE001 - the calibrated set is not shipped yet
+        pytest.skip(f"no calibrated bench parameter set: {err}")
+    from dmfcflow.strategy.plant import bench_plant
+
+    x = np.array([323.0, 0.5, 5.0, 140.8])
+    j = np.array([0.02, 0.04, 0.06])
+    V, limited = bench_plant(0.0, params)(x, j)
+    curve = bench.polarization_curve(*x, j, params=params)
+    assert V.shape == (3,) and limited.dtype == bool
+    assert np.allclose(V, curve["V_V"].to_numpy(), equal_nan=True)
+    assert np.all(np.isnan(V) == limited)
+
+
+def test_bad_inputs_name_the_key_or_file(tmp_path):
+    from dmfcflow.strategy import StrategyError
+    from dmfcflow.strategy.io import check_cases, load_coefficients, load_strategy
+
+    with pytest.raises(StrategyError, match=r"scenarios\.s1: missing key\(s\) band_pct"):
+        Scenario.from_mapping("s1", {"V_set_V": 0.3, "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06})
+    with pytest.raises(StrategyError, match=r"scenarios\.s2: need 0 < j_min_A_cm2 < j_max_A_cm2"):
+        Scenario("s2", 0.3, 0.06, 0.02, 20.0)
+    with pytest.raises(StrategyError, match=r"bounds\.F_M_ccm: need 0 < low < high"):
+        DecisionBounds.from_mapping(
+            {
+                "T_K": [298, 343],
+                "C_M_mol_L": [0.25, 2],
+                "F_M_ccm": [5.5, 3.5],
+                "F_A_sccm": [81, 140],
+            }
+        )
+    with pytest.raises(StrategyError, match=r"reference_cases\.case_9: missing F_A_sccm"):
+        check_cases({"case_9": {"T_K": 323, "C_M_mol_L": 0.5, "F_M_ccm": 4.0}})
+    bad = tmp_path / "coefficients.csv"
+    bad.write_text("name,value\nk1,1.0\n")
+    with pytest.raises(StrategyError, match="coefficients.csv: cannot read the model coefficients"):
+        load_coefficients(bad)
+    strategy = tmp_path / "regular_GA.json"
+    strategy.write_text(json.dumps({"strategy": "regular", "scenario": "x", "algorithm": "GA"}))
+    with pytest.raises(StrategyError, match=r"regular_GA.json: missing key\(s\) status"):
+        load_strategy(strategy)
+    with pytest.raises(ValueError, match="unknown algorithm 'SA'"):
+        solve_regular(BASE, toy_linear, BOUNDS, "SA", **FAST)
+
+
+def test_restarts_rerun_infeasible_runs_with_new_seeds():
+    scenario = Scenario("high", 2.0, 0.02, 0.06, 5.0)  # infeasible everywhere
+    opts = dict(FAST, n_gen=3)
+    once = solve_adaptive(scenario, toy_sagging, BOUNDS, "GA", **opts, w1=1, w2=0.01)
+    thrice = solve_adaptive(scenario, toy_sagging, BOUNDS, "GA", **opts, w1=1, w2=0.01, restarts=2)
+    assert thrice["status"] == "infeasible"
+    assert thrice["n_evaluations"] == 3 * once["n_evaluations"]
+    assert sorted({row["attempt"] for row in thrice["history"]}) == [0, 1, 2]
+    # a feasible run is not restarted
+    reg = solve_regular(BASE, toy_linear, BOUNDS, "GA", **opts, restarts=2)
+    assert {row["attempt"] for row in reg["history"]} == {0}

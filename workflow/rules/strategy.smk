@@ -1,0 +1,188 @@
+# Stages 6-7: regular and adaptive operating strategies per scenario (GA and PSO),
+# certified against a deterministic reference, checked on the virtual bench.
+# Every config value reaches the jobs through params, restricted to what the job uses,
+# so editing one scenario reruns only that scenario's jobs and the summary.
+from importlib.resources import files
+
+STRATEGY_DIR = "results/strategy/{scenario}"
+SHIPPED_BENCH_PARAMETERS = str(files("dmfcflow") / "bench" / "calibrated.yaml")
+
+
+rule strategy_regular:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+    output:
+        f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
+    log:
+        "logs/strategy/{scenario}/regular_{algorithm}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        seed=config["optimisation"]["seed"],
+        pop_size=config["optimisation"]["pop_size"],
+        n_gen=config["optimisation"]["n_gen"],
+        j_grid_points=config["optimisation"]["j_grid_points"],
+        restarts=config["optimisation"]["restarts"],
+        scenario=lambda w: config["scenarios"][w.scenario],
+        bounds=config["bounds"],
+    script:
+        "../scripts/strategy_regular.py"
+
+
+rule strategy_adaptive:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+    output:
+        f"{STRATEGY_DIR}/adaptive_{{algorithm}}.json",
+    log:
+        "logs/strategy/{scenario}/adaptive_{algorithm}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        seed=config["optimisation"]["seed"],
+        pop_size=config["optimisation"]["pop_size"],
+        n_gen=config["optimisation"]["n_gen"],
+        j_grid_points=config["optimisation"]["j_grid_points"],
+        w1=config["optimisation"]["w1"],
+        w2=config["optimisation"]["w2"],
+        restarts=config["optimisation"]["restarts"],
+        scenario=lambda w: config["scenarios"][w.scenario],
+        bounds=config["bounds"],
+    script:
+        "../scripts/strategy_adaptive.py"
+
+
+rule strategy_certify:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+        regular=lambda w: expand(
+            f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
+            scenario=w.scenario,
+            algorithm=ALGORITHMS,
+        ),
+        adaptive=lambda w: expand(
+            f"{STRATEGY_DIR}/adaptive_{{algorithm}}.json",
+            scenario=w.scenario,
+            algorithm=ALGORITHMS,
+        ),
+    output:
+        f"{STRATEGY_DIR}/certification.json",
+    log:
+        "logs/strategy/{scenario}/certification.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        j_grid_points=config["optimisation"]["j_grid_points"],
+        reference_grid_points=config["optimisation"]["reference_grid_points"],
+        w1=config["optimisation"]["w1"],
+        w2=config["optimisation"]["w2"],
+        tolerance_rel=config["optimisation"]["tolerance_rel"],
+        scenario=lambda w: config["scenarios"][w.scenario],
+        bounds=config["bounds"],
+    script:
+        "../scripts/strategy_certify.py"
+
+
+rule strategy_curves:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+        strategies=lambda w: expand(
+            f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
+            scenario=w.scenario,
+            strategy=["regular", "adaptive"],
+            algorithm=ALGORITHMS,
+        ),
+    output:
+        curves=f"{STRATEGY_DIR}/curves.csv",
+        figure=report(
+            f"{STRATEGY_DIR}/strategies.png",
+            caption="../report/strategy_curves.rst",
+            category="6 Strategies",
+            subcategory="{scenario}",
+        ),
+        convergence=report(
+            f"{STRATEGY_DIR}/convergence.png",
+            caption="../report/strategy_convergence.rst",
+            category="6 Strategies",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/strategy/{scenario}/curves.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        j_grid_points=config["optimisation"]["j_grid_points"],
+        scenario=lambda w: config["scenarios"][w.scenario],
+        bounds=config["bounds"],
+        reference_cases=config["reference_cases"],
+    script:
+        "../scripts/strategy_curves.py"
+
+
+rule strategy_plant_check:
+    input:
+        # the bench parameter file: the configured one, or the calibrated set shipped in
+        # the package (so a recalibrated bench reruns the check)
+        bench=lambda w: config["bench"].get("parameters") or SHIPPED_BENCH_PARAMETERS,
+        coefficients=ACTIVE_COEFFICIENTS,
+        strategies=lambda w: expand(
+            f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
+            scenario=w.scenario,
+            strategy=["regular", "adaptive"],
+            algorithm=ALGORITHMS,
+        ),
+    output:
+        f"{STRATEGY_DIR}/plant_check.csv",
+    log:
+        "logs/strategy/{scenario}/plant_check.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        j_grid_points=config["optimisation"]["j_grid_points"],
+        scenario=lambda w: config["scenarios"][w.scenario],
+        bounds=config["bounds"],
+        reference_cases=config["reference_cases"],
+        # the model is compensated to this cell age, so the bench runs at it too
+        degradation_h=config["degradation"]["reference_time_h"],
+        bench_parameters=config["bench"].get("parameters", ""),
+    script:
+        "../scripts/strategy_plant.py"
+
+
+rule strategy_summary:
+    input:
+        strategies=expand(
+            "results/strategy/{scenario}/{strategy}_{algorithm}.json",
+            scenario=SCENARIOS,
+            strategy=["regular", "adaptive"],
+            algorithm=ALGORITHMS,
+        ),
+        certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),
+        plant=expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS),
+        curves=expand(f"{STRATEGY_DIR}/curves.csv", scenario=SCENARIOS),
+    output:
+        summary="results/strategy/summary.csv",
+        figure=report(
+            "results/strategy/scenarios.png",
+            caption="../report/strategy_scenarios.rst",
+            category="6 Strategies",
+        ),
+    log:
+        "logs/strategy/summary.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenario_names=SCENARIOS,
+        scenarios=config["scenarios"],
+    script:
+        "../scripts/strategy_summary.py"
+
+
+STAGE_TARGETS["strategy"] = [
+    *expand(
+        f"{STRATEGY_DIR}/{{name}}",
+        scenario=SCENARIOS,
+        name=["certification.json", "curves.csv", "plant_check.csv"],
+    ),
+    "results/strategy/summary.csv",
+]
