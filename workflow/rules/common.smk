@@ -31,3 +31,9 @@ def raw_files():
 
 def all_targets(wildcards):
     return sorted({t for targets in STAGE_TARGETS.values() for t in targets})
+
+
+def bench_truth_file(wildcards):
+    """The virtual bench's truth file, when the raw data come from the bench."""
+    path = RAW_DIR / "bench_truth.json"
+    return [str(path)] if path.exists() else []

@@ -1,12 +1,6 @@
 # Stage 11: the headline numbers (summary.json) and the papermill-executed reports.
 
 
-def bench_truth_file():
-    """The virtual bench's truth file, when the raw data come from the bench."""
-    path = RAW_DIR / "bench_truth.json"
-    return [str(path)] if path.exists() else []
-
-
 rule summary:
     input:
         audit="results/audit/reachability.json",
@@ -35,7 +29,7 @@ rule summary:
             "results/analysis/{scenario}/mechanism.csv", scenario=SCENARIOS
         ),
         schema="workflow/schemas/summary.schema.yaml",
-        truth=lambda w: bench_truth_file(),
+        truth=bench_truth_file,
     output:
         summary="results/summary.json",
         comparison="results/paper_comparison.csv",
