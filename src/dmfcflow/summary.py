@@ -115,9 +115,7 @@ def scenario_summary(
             "reference_regular_max_abs_pct": _num(
                 certification["reference"]["regular"]["deviation_pct"]["max_abs"]
             ),
-            "reference_n_adjustments": certification["reference"]["adaptive"].get(
-                "n_adjustments"
-            ),
+            "reference_n_adjustments": certification["reference"]["adaptive"].get("n_adjustments"),
             "algorithms": certification.get("algorithms", {}),
         },
         "unoptimised_mean_efficiency_pct": cases,
@@ -173,14 +171,20 @@ def _first(values, default=None):
     return default
 
 
-def paper_comparison(summary: dict, paper_points: pd.DataFrame, response: pd.DataFrame,
-                     sensitivity: pd.DataFrame, curves: dict[str, pd.DataFrame]) -> pd.DataFrame:
+def paper_comparison(
+    summary: dict,
+    paper_points: pd.DataFrame,
+    response: pd.DataFrame,
+    sensitivity: pd.DataFrame,
+    curves: dict[str, pd.DataFrame],
+) -> pd.DataFrame:
     """Every number the paper reports that this workflow reproduces, beside ours (SPEC §6)."""
     rows = []
 
     def add(quantity, paper, ours, unit, note=""):
-        rows.append({"quantity": quantity, "paper": paper, "this_run": ours, "unit": unit,
-                     "note": note})
+        rows.append(
+            {"quantity": quantity, "paper": paper, "this_run": ours, "unit": unit, "note": note}
+        )
 
     base = summary["scenarios"].get("paper_baseline")
     # Table 2 cases with the active model (from the strategy curves)
@@ -190,59 +194,104 @@ def paper_comparison(summary: dict, paper_points: pd.DataFrame, response: pd.Dat
             rows_case = c[c["strategy"] == case]
             for j, v in zip((0.02, 0.06), values, strict=True):
                 hit = rows_case[np.isclose(rows_case["j_A_cm2"], j)]
-                add(f"Table 2 {case}: V at {j} A/cm2", v,
-                    _num(hit["V_V"].iloc[0]) if len(hit) else None, "V", "active model")
+                add(
+                    f"Table 2 {case}: V at {j} A/cm2",
+                    v,
+                    _num(hit["V_V"].iloc[0]) if len(hit) else None,
+                    "V",
+                    "active model",
+                )
     pp = paper_points.set_index("point")
     for point in ("case_1_j_min", "case_2_j_min"):
-        add(f"printed coefficients: V at {point}", _num(pp.loc[point, "reported_V_V"]),
-            _num(pp.loc[point, "predicted_V_V"]), "V", "audit of the printed set")
+        add(
+            f"printed coefficients: V at {point}",
+            _num(pp.loc[point, "reported_V_V"]),
+            _num(pp.loc[point, "predicted_V_V"]),
+            "V",
+            "audit of the printed set",
+        )
     if base:
         for alg, r in base["strategies"].get("regular", {}).items():
-            add(f"paper_baseline regular ({alg}): deviation range", "-41.8 … +40.93",
-                f"{r['deviation_pct']['min']:.1f} … {r['deviation_pct']['max']:.1f}", "%",
+            add(
+                f"paper_baseline regular ({alg}): deviation range",
+                "-41.8 … +40.93",
+                f"{r['deviation_pct']['min']:.1f} … {r['deviation_pct']['max']:.1f}",
+                "%",
                 "paper: GA at (322.8 K, 0.6 M, 5.5 ccm, 140.8 sccm); ours at "
-                + ", ".join(f"{r['sections'][0]['operating_point'][k]:.4g}" for k in OP_KEYS))
+                + ", ".join(f"{r['sections'][0]['operating_point'][k]:.4g}" for k in OP_KEYS),
+            )
         for alg, r in base["strategies"].get("adaptive", {}).items():
-            add(f"paper_baseline adaptive ({alg}): max |deviation|", "< 20",
+            add(
+                f"paper_baseline adaptive ({alg}): max |deviation|",
+                "< 20",
                 _num(max(abs(r["deviation_pct"]["min"] or 0), abs(r["deviation_pct"]["max"] or 0))),
-                "%")
-            add(f"paper_baseline adaptive ({alg}): adjustments (switch j)", "1 (≈0.04)",
+                "%",
+            )
+            add(
+                f"paper_baseline adaptive ({alg}): adjustments (switch j)",
+                "1 (≈0.04)",
                 f"{r['n_adjustments']} ({', '.join(f'{j:.3f}' for j in r['switch_points_A_cm2'])})",
-                "count (A/cm2)")
+                "count (A/cm2)",
+            )
     for scen, paper_n in (("tight_band", 2), ("wide_range", 2)):
         s = summary["scenarios"].get(scen)
         if not s:
             continue
         for alg, r in s["strategies"].get("adaptive", {}).items():
-            add(f"{scen} adaptive ({alg}): adjustments", paper_n, r["n_adjustments"], "count",
-                f"reference minimum: {s['certification']['reference_n_adjustments']}")
+            add(
+                f"{scen} adaptive ({alg}): adjustments",
+                paper_n,
+                r["n_adjustments"],
+                "count",
+                f"reference minimum: {s['certification']['reference_n_adjustments']}",
+            )
     if base:
         mech = base["interface_methanol_mean_mol_L"]
         for strategy, paper in (("regular", "0.30 → 0.17"), ("adaptive", "0.63 → 0.08")):
             for alg, points in mech.get(strategy, {}).items():
-                add(f"interface methanol, {strategy} ({alg}): j_min → j_max", paper,
+                add(
+                    f"interface methanol, {strategy} ({alg}): j_min → j_max",
+                    paper,
                     f"{points.get('j_min', float('nan')):.3f} → "
-                    f"{points.get('j_max', float('nan')):.3f}", "mol/L",
-                    "paper: 3-D CFD; ours: along-channel bench model")
+                    f"{points.get('j_max', float('nan')):.3f}",
+                    "mol/L",
+                    "paper: 3-D CFD; ours: along-channel bench model",
+                )
         for alg in base["strategies"].get("adaptive", {}):
             reg = base["strategies"]["regular"].get(alg, {}).get("mean_efficiency_pct")
             ada = base["strategies"]["adaptive"][alg]["mean_efficiency_pct"]
-            add(f"mean efficiency regular → adaptive ({alg})", "11.4 → 12.2",
-                f"{reg:.2f} → {ada:.2f}" if reg is not None and ada is not None else None, "%",
-                "paper: unoptimised vs adaptive on a second 25 cm2 stack at 0.5-2.5 A/cm2")
+            add(
+                f"mean efficiency regular → adaptive ({alg})",
+                "11.4 → 12.2",
+                f"{reg:.2f} → {ada:.2f}" if reg is not None and ada is not None else None,
+                "%",
+                "paper: unoptimised vs adaptive on a second 25 cm2 stack at 0.5-2.5 A/cm2",
+            )
     if len(response):
         t90 = pd.to_numeric(response.get("t90_fit_s", response.get("t90_s")), errors="coerce")
-        add("flow-rate step: 90 % response time (slowest step)", "< 5",
-            _num(t90.max()) if t90.notna().any() else None, "s")
+        add(
+            "flow-rate step: 90 % response time (slowest step)",
+            "< 5",
+            _num(t90.max()) if t90.notna().any() else None,
+            "s",
+        )
     if len(sensitivity):
         data = sensitivity[sensitivity["source"] == "design_data"]
         agree = int(data["direction_agrees"].astype(bool).sum())
-        add("sensitivity: factor directions agreeing with the paper (design data)",
-            f"{len(data)}/{len(data)}", f"{agree}/{len(data)}", "count",
-            "paper: V falls with C_M, rises with T, F_A, F_M")
+        add(
+            "sensitivity: factor directions agreeing with the paper (design data)",
+            f"{len(data)}/{len(data)}",
+            f"{agree}/{len(data)}",
+            "count",
+            "paper: V falls with C_M, rises with T, F_A, F_M",
+        )
         weakest = data.groupby("j_A_cm2")["weakest_agrees"].all()
-        add("sensitivity: F_M the weakest factor (design data)", "yes",
-            f"{int(weakest.sum())}/{len(weakest)} reference j", "count")
+        add(
+            "sensitivity: F_M the weakest factor (design data)",
+            "yes",
+            f"{int(weakest.sum())}/{len(weakest)} reference j",
+            "count",
+        )
     return pd.DataFrame(rows)
 
 
@@ -263,8 +312,13 @@ def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict
         results.setdefault(Path(path).parent.name, []).append(r)
     scenarios = {
         name: scenario_summary(
-            name, spec, results[name], _json(certification[name]), pd.read_csv(plant[name]),
-            _json(efficiency[name]), pd.read_csv(mechanism[name]),
+            name,
+            spec,
+            results[name],
+            _json(certification[name]),
+            pd.read_csv(plant[name]),
+            _json(efficiency[name]),
+            pd.read_csv(mechanism[name]),
         )
         for name, spec in params.scenarios.items()
     }
@@ -273,8 +327,12 @@ def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict
         "dmfcflow_version": __version__,
         "model": {"coefficients": params.coefficients},
         "audit": {
-            "printed_set_rms_residual_V": audit["rounding_consistent_fit"]["printed_rms_residual_V"],
-            "rounding_consistent_rms_residual_V": audit["rounding_consistent_fit"]["rms_residual_V"],
+            "printed_set_rms_residual_V": audit["rounding_consistent_fit"][
+                "printed_rms_residual_V"
+            ],
+            "rounding_consistent_rms_residual_V": audit["rounding_consistent_fit"][
+                "rms_residual_V"
+            ],
             "printed_set_reaches_V_set": {
                 n: r["pointwise_reachable"] for n, r in audit["scenarios"].items()
             },
@@ -284,13 +342,16 @@ def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict
         "fit": fit_summary(_json(inputs.fit), _json(inputs.crossover)),
         "scenarios": scenarios,
     }
-    curves = {Path(p).parent.name: pd.read_csv(p) for p in getattr(inputs, "curves", [])}
+    curves = {Path(p).parent.name: pd.read_csv(p) for p in inputs.curves}
     comparison = paper_comparison(
-        summary, pd.read_csv(inputs.paper_points), pd.read_csv(inputs.response),
-        pd.read_csv(inputs.sensitivity), curves,
+        summary,
+        pd.read_csv(inputs.paper_points),
+        pd.read_csv(inputs.response),
+        pd.read_csv(inputs.sensitivity),
+        curves,
     )
-    summary["paper_comparison"] = comparison.astype(object).where(comparison.notna(), None).to_dict(
-        orient="records"
+    summary["paper_comparison"] = (
+        comparison.astype(object).where(comparison.notna(), None).to_dict(orient="records")
     )
     return summary, comparison
 

@@ -28,6 +28,7 @@ rule summary:
         mechanism=expand(
             "results/analysis/{scenario}/mechanism.csv", scenario=SCENARIOS
         ),
+        curves=expand("results/strategy/{scenario}/curves.csv", scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
     output:
