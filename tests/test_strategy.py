@@ -424,3 +424,27 @@ def test_restarts_rerun_infeasible_runs_with_new_seeds():
     # a feasible run is not restarted
     reg = solve_regular(BASE, toy_linear, BOUNDS, "GA", **opts, restarts=2)
     assert {row["attempt"] for row in reg["history"]} == {0}
+
+
+def test_design_margin_tightens_the_band_the_optimisers_hold():
+    # +-20 % requested with a 5-point margin: the schedule must hold +-15 % on the grid.
+    # Sections of the toy are at most 0.021 A/cm2 (42 grid steps) wide at +-20 %, so two
+    # cover the 80 steps; at +-15 % they are 0.75 x as wide (31 steps): three are needed.
+    toy = make_toy_window(0.021)
+    margined = Scenario("toy", 0.30, 0.02, 0.06, band_pct=20.0, margin_pct=5.0)
+    assert margined.design_band_pct == 15.0 and margined.band == pytest.approx(0.15)
+    opts = dict(FAST, j_grid_points=81)
+    plain = reference_adaptive(BASE, toy, BOUNDS, j_grid_points=81, grid_points=21, w1=1, w2=0.01)
+    assert plain["n_adjustments"] == 1
+    res = solve_adaptive(margined, toy, BOUNDS, "GA", **opts, w1=1.0, w2=0.01)
+    assert res["status"] == "ok"
+    assert res["band_pct"] == 20.0 and res["margin_pct"] == 5.0
+    tight = Scenario("toy", 0.30, 0.02, 0.06, band_pct=15.0)
+    _check_schedule(res, tight, toy, 81)  # within +-15 % on every grid point
+    ref = reference_adaptive(margined, toy, BOUNDS, j_grid_points=81, grid_points=21, w1=1, w2=0.01)
+    _check_schedule(ref, tight, toy, 81)
+    assert ref["n_adjustments"] == 2 and res["n_adjustments"] == 2  # ceil(80 / 31) - 1
+    from dmfcflow.strategy import StrategyError
+
+    with pytest.raises(StrategyError, match="margin_pct"):
+        Scenario("toy", 0.30, 0.02, 0.06, band_pct=10.0, margin_pct=10.0)

@@ -35,6 +35,11 @@ def check_config(config: dict) -> None:
             )
         if not 0 < spec["band_pct"] < 100:
             problems.append(f"{key}.band_pct: must lie in (0, 100) percent, got {spec['band_pct']}")
+        elif not 0 <= spec.get("margin_pct", 0.0) < spec["band_pct"]:
+            problems.append(
+                f"{key}.margin_pct: must lie in [0, band_pct) percentage points, "
+                f"got {spec['margin_pct']}"
+            )
     if not config.get("scenarios"):
         problems.append("scenarios: at least one scenario is needed")
     if problems:

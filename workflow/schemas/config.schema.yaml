@@ -342,6 +342,14 @@ properties:
         j_min_A_cm2: {type: number, description: Lowest load current density (A/cm2).}
         j_max_A_cm2: {type: number, description: Highest load current density (A/cm2).}
         band_pct: {type: number, description: Permitted deviation from V_set (percent).}
+        margin_pct:
+          type: number
+          minimum: 0
+          default: 0.0
+          description: >-
+            Design margin (percentage points): the optimisers hold +-(band_pct - margin_pct)
+            so that model-plant mismatch does not carry the cell out of the band; results
+            are reported against band_pct.
     propertyNames:
       pattern: "^[A-Za-z][A-Za-z0-9_]*$"
 

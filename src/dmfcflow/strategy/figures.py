@@ -12,8 +12,8 @@ from .problems import Scenario
 
 
 def _band(ax, scenario: Scenario):
-    lo = scenario.V_set_V * (1 - scenario.band)
-    hi = scenario.V_set_V * (1 + scenario.band)
+    lo = scenario.V_set_V * (1 - scenario.band_pct / 100)
+    hi = scenario.V_set_V * (1 + scenario.band_pct / 100)
     ax.axhspan(lo, hi, color="0.85", alpha=0.6, lw=0, label=f"$\\pm${scenario.band_pct:g} % band")
     ax.axhline(scenario.V_set_V, color="0.4", lw=0.8, ls=":")
 

@@ -50,13 +50,20 @@ def model_voltage_fn(p: ModelParameters) -> VoltageFn:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A requirement: hold V_set_V (V) within +-band_pct % over [j_min, j_max] (A/cm2)."""
+    """A requirement: hold V_set_V (V) within +-band_pct % over [j_min, j_max] (A/cm2).
+
+    ``margin_pct`` (percentage points, default 0) is a design margin: the band
+    constraints of the optimisers use +-(band_pct - margin_pct) so that a few mV of
+    model-plant mismatch do not carry the plant out of the requested band. Results
+    are still reported against band_pct.
+    """
 
     name: str
     V_set_V: float
     j_min_A_cm2: float
     j_max_A_cm2: float
     band_pct: float
+    margin_pct: float = 0.0
 
     def __post_init__(self):
         key = f"scenarios.{self.name}"
@@ -69,6 +76,11 @@ class Scenario:
             )
         if not 0 < self.band_pct < 100:
             raise StrategyError(f"{key}.band_pct: must lie in (0, 100) %, got {self.band_pct}")
+        if not 0 <= self.margin_pct < self.band_pct:
+            raise StrategyError(
+                f"{key}.margin_pct: must lie in [0, band_pct = {self.band_pct:g}) percentage "
+                f"points, got {self.margin_pct}"
+            )
 
     @classmethod
     def from_mapping(cls, name: str, spec: Mapping) -> Scenario:
@@ -84,12 +96,18 @@ class Scenario:
             float(spec["j_min_A_cm2"]),
             float(spec["j_max_A_cm2"]),
             float(spec["band_pct"]),
+            float(spec.get("margin_pct", 0.0)),
         )
 
     @property
+    def design_band_pct(self) -> float:
+        """The band the optimisers hold, band_pct - margin_pct (%)."""
+        return self.band_pct - self.margin_pct
+
+    @property
     def band(self) -> float:
-        """The permitted relative deviation a (fraction, not %)."""
-        return self.band_pct / 100.0
+        """The relative deviation the optimisers permit (fraction, design band)."""
+        return self.design_band_pct / 100.0
 
     def j_grid(self, n_points: int) -> np.ndarray:
         """The dense current-density grid (A/cm2), ``n_points`` evenly spaced, ends included."""
@@ -103,6 +121,7 @@ class Scenario:
             "j_min_A_cm2": self.j_min_A_cm2,
             "j_max_A_cm2": self.j_max_A_cm2,
             "band_pct": self.band_pct,
+            "margin_pct": self.margin_pct,
         }
 
 

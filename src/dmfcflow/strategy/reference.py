@@ -253,7 +253,7 @@ def reference_adaptive(
 def _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish):
     """Greedy covering whose steps reach as far as grid start + polishing allows."""
     m = j.size
-    band_pct = scenario.band_pct
+    band_pct = scenario.design_band_pct
     with np.errstate(invalid="ignore"):
         dev = np.abs(relative_deviation(V, scenario.V_set_V)) * 100.0
     dev = np.where(np.isfinite(dev), dev, np.inf)

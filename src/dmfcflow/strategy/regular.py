@@ -24,6 +24,7 @@ def strategy_header(scenario: Scenario, algorithm: str, strategy: str, seed) -> 
         "strategy": strategy,
         "V_set_V": scenario.V_set_V,
         "band_pct": scenario.band_pct,
+        "margin_pct": scenario.margin_pct,
         "j_min_A_cm2": scenario.j_min_A_cm2,
         "j_max_A_cm2": scenario.j_max_A_cm2,
         "seed": seed,
