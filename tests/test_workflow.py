@@ -177,3 +177,16 @@ def test_snakemake_report(run_dirs):
     first, _, _ = run_dirs
     proc = _snakemake(first, "--report", "results/report.html")
     assert (first / "results/report.html").stat().st_size > 100_000, proc.stderr[-2000:]
+
+
+def test_published_coefficients_give_a_readable_infeasible_result(tmp_path):
+    """model.coefficients: published skips the fit; V_set = 0.3 V is out of the printed
+    set's reach, so the adaptive strategy is "infeasible" at j_min and the job succeeds."""
+    d = _copy_repo(tmp_path / "published")
+    target = "results/strategy/paper_baseline/adaptive_GA.json"
+    proc = _snakemake(d, target, "--config", "model={'coefficients': 'published'}")
+    assert "fit_model" not in proc.stdout + proc.stderr
+    result = json.loads((d / target).read_text())
+    assert result["status"] == "infeasible"
+    assert result["infeasible_at_j_A_cm2"] == pytest.approx(0.02)
+    assert "cannot be met at j = 0.02 A/cm2" in result["message"]
