@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -11,6 +12,10 @@ from pymoo.core.callback import Callback
 from pymoo.optimize import minimize
 
 ALGORITHM_NAMES: tuple[str, ...] = ("GA", "PSO")
+#: Progress lines per optimiser run written to the log (first and last generation included).
+PROGRESS_LINES = 5
+
+log = logging.getLogger("dmfcflow.strategy")
 
 
 def make_algorithm(name: str, pop_size: int):
@@ -29,11 +34,14 @@ def make_algorithm(name: str, pop_size: int):
 
 
 class _History(Callback):
-    """Best objective and constraint violation after every generation."""
+    """Best objective and constraint violation after every generation; a few of them
+    go to the log as progress lines."""
 
-    def __init__(self):
+    def __init__(self, n_gen: int = 0, label: str = ""):
         super().__init__()
         self.rows: list[dict] = []
+        self.every = max(1, int(n_gen) // (PROGRESS_LINES - 1)) if n_gen else 0
+        self.label = label
 
     def notify(self, algorithm):
         opt = algorithm.opt
@@ -47,6 +55,15 @@ class _History(Callback):
                 "cv_best": float(CV[0, 0]),
             }
         )
+        gen = int(algorithm.n_gen)
+        if self.every and (gen == 1 or gen % self.every == 0):
+            log.info(
+                "%s generation %d: best objective %.6g, constraint violation %.3g",
+                self.label,
+                gen,
+                float(F[0, 0]),
+                float(CV[0, 0]),
+            )
 
 
 @dataclass
@@ -70,7 +87,7 @@ RESTART_SEED_STEP = 7919
 
 
 def _run_once(problem, algorithm: str, pop_size: int, n_gen: int, seed: int) -> SolveResult:
-    history = _History()
+    history = _History(n_gen, f"{algorithm} (seed {seed})")
     res = minimize(
         problem,
         make_algorithm(algorithm, pop_size),
