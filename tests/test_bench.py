@@ -205,14 +205,3 @@ def test_concentration_step_has_a_transport_delay():
     V0 = simulate(*before.values(), 0.04).V_V
     assert np.allclose(df["V_V"][t <= 10.0 + delay], V0, atol=1e-12)
     assert df["V_V"].iloc[-1] == pytest.approx(simulate(*after.values(), 0.04).V_V, abs=1e-5)
-
-
-def test_polarization_curve_is_fast_enough():
-    import time
-
-    polarization_curve(*CENTRE, J)  # warm up
-    t0 = time.perf_counter()
-    for _ in range(5):
-        polarization_curve(*CENTRE, J)
-    per_curve = (time.perf_counter() - t0) / 5
-    assert per_curve < 0.1  # target 20 ms (benchmarks/bench_bench.py); slack for shared CI
