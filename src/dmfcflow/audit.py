@@ -17,6 +17,7 @@ from scipy.optimize import minimize
 
 from .model import OPERATING_POINT_COLUMNS, cell_voltage, voltage_grid
 from .parameters import K_NAMES, ModelParameters
+from .plotting import plt
 
 PAPER = "Yang et al., Energy Convers. Manag."
 
@@ -359,3 +360,54 @@ def rounding_consistent_fit(p: ModelParameters, points: pd.DataFrame) -> dict:
         "shift_in_half_units": dict(zip(names, map(float, np.round(res.x, 4)))),
         "coefficients_at_bound": [n for n, u in zip(names, res.x) if abs(u) > 0.999],
     }
+
+
+def plot_audit(points, ranges, reach, summary):
+    """The audit figure: printed-set predictions against the paper's voltages, the
+    reachable voltage range over the bounds with the V_set band, and the rounding
+    sensitivity per coefficient. Returns the matplotlib figure."""
+
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    ax = axes[0]
+    stated = points[points.reported_V_V.notna()]
+    ax.plot(stated.reported_V_V, stated.predicted_V_V, "o", label="stated values")
+    band = points[points.reported_V_V.isna()]
+    mid = 0.5 * (band.reported_min_V + band.reported_max_V)
+    ax.errorbar(
+        mid,
+        band.predicted_V_V,
+        xerr=0.5 * (band.reported_max_V - band.reported_min_V),
+        fmt="s",
+        ms=3,
+        alpha=0.7,
+        label="adaptive section ends (band)",
+    )
+    lim = [min(-0.8, points.predicted_V_V.min()), 0.6]
+    ax.plot(lim, lim, "k--", lw=0.8)
+    ax.set(
+        xlabel="paper voltage (V)",
+        ylabel="printed-set prediction (V)",
+        title="Printed coefficients vs the paper's voltages",
+    )
+    ax.legend(loc="upper left")
+    ax = axes[1]
+    j = np.array([r["j_A_cm2"] for r in ranges])
+    ax.fill_between(
+        j,
+        [r["V_min_V"] for r in ranges],
+        [r["V_max_V"] for r in ranges],
+        alpha=0.3,
+        label="reachable over the bounds",
+    )
+    lo = reach["V_set_V"] * (1 - reach["band_pct"] / 100)
+    hi = reach["V_set_V"] * (1 + reach["band_pct"] / 100)
+    ax.axhspan(lo, hi, color="C2", alpha=0.25, label=f"V_set ± {reach['band_pct']:g} %")
+    ax.set(xlabel="j (A/cm²)", ylabel="V (V)", title="Reachable voltage, printed set")
+    ax.legend(loc="lower left")
+    ax = axes[2]
+    top = summary[summary.half_unit.notna()].head(12)
+    ax.barh(top.coefficient[::-1], top.max_abs_delta_V_V[::-1] * 1000)
+    ax.set_xscale("log")
+    ax.set(xlabel="largest |ΔV| (mV)", title="Half a unit of the last printed digit")
+    fig.tight_layout()
+    return fig
