@@ -57,6 +57,7 @@ rule analysis_efficiency_validation:
 
 rule analysis_mechanism:
     input:
+        bench=BENCH_PARAMETERS,
         regular=expand(
             "results/strategy/{{scenario}}/regular_{algorithm}.json",
             algorithm=ALGORITHMS,

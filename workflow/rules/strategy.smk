@@ -2,10 +2,8 @@
 # certified against a deterministic reference, checked on the virtual bench.
 # Every config value reaches the jobs through params, restricted to what the job uses,
 # so editing one scenario reruns only that scenario's jobs and the summary.
-from importlib.resources import files
 
 STRATEGY_DIR = "results/strategy/{scenario}"
-SHIPPED_BENCH_PARAMETERS = str(files("dmfcflow") / "bench" / "calibrated.yaml")
 
 
 rule strategy_regular:
@@ -121,9 +119,7 @@ rule strategy_curves:
 
 rule strategy_plant_check:
     input:
-        # the bench parameter file: the configured one, or the calibrated set shipped in
-        # the package (so a recalibrated bench reruns the check)
-        bench=lambda w: config["bench"].get("parameters") or SHIPPED_BENCH_PARAMETERS,
+        bench=BENCH_PARAMETERS,
         coefficients=ACTIVE_COEFFICIENTS,
         strategies=lambda w: expand(
             f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
@@ -144,7 +140,6 @@ rule strategy_plant_check:
         reference_cases=config["reference_cases"],
         # the model is compensated to this cell age, so the bench runs at it too
         degradation_h=config["degradation"]["reference_time_h"],
-        bench_parameters=config["bench"].get("parameters", ""),
     script:
         "../scripts/strategy_plant.py"
 

@@ -29,7 +29,7 @@ def main(snakemake):
             ada.get("status"),
             len(ada.get("sections") or []),
         )
-    params = load_bench_parameters()
+    params = load_bench_parameters(snakemake.input.bench)
     try:
         table, profiles = mechanism.mechanism_analysis(
             pairs, simulate, params=params, degradation_h=prm.degradation_h

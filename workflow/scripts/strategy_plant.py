@@ -13,7 +13,7 @@ def main(snakemake):
     voltage_fn = model_voltage_fn(load_coefficients(snakemake.input.coefficients))
     strategies = [load_strategy(f) for f in snakemake.input.strategies]
     cases = check_cases(p.reference_cases)
-    bench_params = load_bench_parameters(p.bench_parameters or None)
+    bench_params = load_bench_parameters(snakemake.input.bench)
     plant = bench_plant(degradation_h=p.degradation_h, params=bench_params)
     check = plant_check(strategies, cases, scenario, voltage_fn, plant, p.j_grid_points)
     write_csv(check, snakemake.output[0])
