@@ -182,6 +182,8 @@ def paper_comparison(
     rows = []
 
     def add(quantity, paper, ours, unit, note=""):
+        if isinstance(ours, float):
+            ours = float(f"{ours:.4g}")  # four significant digits, as the paper prints
         rows.append(
             {"quantity": quantity, "paper": paper, "this_run": ours, "unit": unit, "note": note}
         )

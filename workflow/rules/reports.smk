@@ -75,6 +75,7 @@ rule render_campaign_report:
     input:
         notebook="workflow/notebooks/campaign.ipynb",
         summary="results/summary.json",
+        comparison="results/paper_comparison.csv",
         figures=[
             "results/audit/audit.png",
             "results/preprocess/degradation.png",
