@@ -190,3 +190,40 @@ def test_published_coefficients_give_a_readable_infeasible_result(tmp_path):
     assert result["status"] == "infeasible"
     assert result["infeasible_at_j_A_cm2"] == pytest.approx(0.02)
     assert "cannot be met at j = 0.02 A/cm2" in result["message"]
+
+
+def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, tmp_path):
+    first, _, _ = run_dirs
+    text = (first / "config/config.yaml").read_text()
+    old = "tight_band: {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 15.0}"
+    assert old in text
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(text.replace(old, old.replace("15.0", "14.0")))
+    out = _snakemake(first, "-n", "--configfile", str(edited)).stdout
+    scenarios = {
+        w.split("scenario=")[1].split(",")[0]
+        for w in out.splitlines()
+        if "wildcards:" in w and "scenario=" in w
+    }
+    assert scenarios == {"tight_band"}
+    stats = out[out.index("Job stats") :].split("total")[0]
+    rules = {line.split()[0] for line in stats.splitlines()[3:] if line.strip()}
+    aggregates = {
+        "audit_printed_coefficients",
+        "strategy_summary",
+        "summary",
+        "render_campaign_report",
+        "all",
+    }
+    per_scenario = {
+        "strategy_regular",
+        "strategy_adaptive",
+        "strategy_certify",
+        "strategy_curves",
+        "strategy_plant_check",
+        "analysis_efficiency",
+        "analysis_mechanism",
+        "scenario_summary",
+        "render_scenario_report",
+    }
+    assert rules == aggregates | per_scenario

@@ -28,11 +28,6 @@ def _num(value):
     return value if np.isfinite(value) else None
 
 
-def _by_scenario(paths, name: str) -> dict[str, Path]:
-    """Map scenario -> path for files laid out as ``.../{scenario}/name``."""
-    return {Path(p).parent.name: Path(p) for p in paths if Path(p).name == name}
-
-
 def _plant_range(plant: pd.DataFrame, strategy: str, algorithm: str) -> dict:
     rows = plant[(plant["strategy"] == strategy) & (plant["algorithm"] == algorithm)]
     dev = rows["deviation_plant_pct"].to_numpy(dtype=float)
@@ -297,33 +292,37 @@ def paper_comparison(
     return pd.DataFrame(rows)
 
 
-def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict, pd.DataFrame]:
-    """summary.json's content and the paper-comparison table from the stage artifacts.
-
-    ``inputs`` has the attributes of the ``summary`` rule's input (paths), ``params``
-    those of its params (scenarios, algorithms, coefficients).
-    """
-    certification = _by_scenario(inputs.certification, "certification.json")
-    plant = _by_scenario(inputs.plant, "plant_check.csv")
-    efficiency = _by_scenario(inputs.efficiency, "efficiency_summary.json")
-    mechanism = _by_scenario(inputs.mechanism, "mechanism.csv")
-    results: dict[str, list[dict]] = {}
+def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
+    """One scenario's block of summary.json from its artifacts: ``inputs`` has the
+    attributes ``strategies`` (the four strategy JSONs), ``certification``, ``plant``,
+    ``efficiency`` and ``mechanism`` (paths)."""
+    results = []
     for path in inputs.strategies:
         r = _json(path)
         r.pop("history", None)
-        results.setdefault(Path(path).parent.name, []).append(r)
-    scenarios = {
-        name: scenario_summary(
-            name,
-            spec,
-            results[name],
-            _json(certification[name]),
-            pd.read_csv(plant[name]),
-            _json(efficiency[name]),
-            pd.read_csv(mechanism[name]),
-        )
-        for name, spec in params.scenarios.items()
-    }
+        results.append(r)
+    return scenario_summary(
+        name,
+        spec,
+        results,
+        _json(inputs.certification),
+        pd.read_csv(inputs.plant),
+        _json(inputs.efficiency),
+        pd.read_csv(inputs.mechanism),
+    )
+
+
+def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict, pd.DataFrame]:
+    """summary.json's content and the paper-comparison table from the stage artifacts.
+
+    ``inputs`` has the attributes of the ``summary`` rule's input (paths; ``scenarios``
+    are the per-scenario summaries ``results/summary/{scenario}.json``), ``params``
+    those of its params (scenarios, coefficients).
+    """
+    scenarios = {Path(p).stem: _json(p) for p in inputs.scenarios}
+    missing = [name for name in params.scenarios if name not in scenarios]
+    if missing:
+        raise ValueError(f"summary: no scenario summary for {missing}")
     audit = _json(inputs.audit)
     summary = {
         "dmfcflow_version": __version__,

@@ -1,6 +1,30 @@
 # Stage 11: the headline numbers (summary.json) and the papermill-executed reports.
 
 
+rule scenario_summary:
+    input:
+        strategies=expand(
+            "results/strategy/{{scenario}}/{strategy}_{algorithm}.json",
+            strategy=["regular", "adaptive"],
+            algorithm=ALGORITHMS,
+        ),
+        certification="results/strategy/{scenario}/certification.json",
+        plant="results/strategy/{scenario}/plant_check.csv",
+        efficiency="results/analysis/{scenario}/efficiency_summary.json",
+        mechanism="results/analysis/{scenario}/mechanism.csv",
+    output:
+        "results/summary/{scenario}.json",
+    log:
+        "logs/reports/scenario_summary_{scenario}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenario=lambda w: config["scenarios"][w.scenario],
+        coefficients=config["model"]["coefficients"],
+    script:
+        "../scripts/reports_scenario_summary.py"
+
+
 rule summary:
     input:
         audit="results/audit/reachability.json",
@@ -12,22 +36,7 @@ rule summary:
         coefficients=ACTIVE_COEFFICIENTS,
         sensitivity="results/sensitivity/paper_comparison.csv",
         response="results/analysis/response.csv",
-        strategies=expand(
-            "results/strategy/{scenario}/{strategy}_{algorithm}.json",
-            scenario=SCENARIOS,
-            strategy=["regular", "adaptive"],
-            algorithm=ALGORITHMS,
-        ),
-        certification=expand(
-            "results/strategy/{scenario}/certification.json", scenario=SCENARIOS
-        ),
-        plant=expand("results/strategy/{scenario}/plant_check.csv", scenario=SCENARIOS),
-        efficiency=expand(
-            "results/analysis/{scenario}/efficiency_summary.json", scenario=SCENARIOS
-        ),
-        mechanism=expand(
-            "results/analysis/{scenario}/mechanism.csv", scenario=SCENARIOS
-        ),
+        scenarios=expand("results/summary/{scenario}.json", scenario=SCENARIOS),
         curves=expand("results/strategy/{scenario}/curves.csv", scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
@@ -40,7 +49,6 @@ rule summary:
         "../envs/dmfcflow.yaml"
     params:
         scenarios=config["scenarios"],
-        algorithms=ALGORITHMS,
         coefficients=config["model"]["coefficients"],
     script:
         "../scripts/reports_summary.py"
@@ -49,7 +57,7 @@ rule summary:
 rule render_scenario_report:
     input:
         notebook="workflow/notebooks/scenario.ipynb",
-        summary="results/summary.json",
+        summary="results/summary/{scenario}.json",
         figures=lambda w: [
             f"results/strategy/{w.scenario}/strategies.png",
             f"results/analysis/{w.scenario}/efficiency.png",
