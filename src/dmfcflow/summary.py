@@ -129,7 +129,7 @@ def data_summary(validated: dict, bench_truth: dict | None) -> dict:
     }
 
 
-def degradation_summary(degradation: dict, bench_truth: dict | None) -> dict:
+def degradation_summary(degradation: dict) -> dict:
     rate = degradation.get("degradation_rate_V_h")
     out = {
         "rate_mV_h": _num(1e3 * rate) if rate is not None else None,
@@ -137,10 +137,9 @@ def degradation_summary(degradation: dict, bench_truth: dict | None) -> dict:
         "slope_depends_on_j": degradation.get("slope_depends_on_j"),
         "reference_time_h": degradation.get("reference_time_h"),
     }
-    truth = ((bench_truth or {}).get("degradation") or {}).get("rate_V_h")
-    if truth:
-        out["true_rate_mV_h"] = 1e3 * truth
-        out["relative_error"] = _num(rate / truth - 1) if rate is not None else None
+    if "bench_truth_rate_V_h" in degradation:  # data from the virtual bench
+        out["true_rate_mV_h"] = 1e3 * degradation["bench_truth_rate_V_h"]
+        out["relative_error"] = _num(degradation.get("rate_relative_error"))
     return out
 
 
@@ -157,13 +156,6 @@ def fit_summary(fit: dict, crossover: dict) -> dict:
         "crossover_rmse_mol_s_cm2": _num(crossover.get("fit", {}).get("rmse_mol_s_cm2")),
         "crossover_relative_rmse": _num(crossover.get("fit", {}).get("relative_rmse")),
     }
-
-
-def _first(values, default=None):
-    for v in values:
-        if v is not None:
-            return v
-    return default
 
 
 def paper_comparison(
@@ -339,7 +331,7 @@ def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict
             },
         },
         "data": data_summary(_json(inputs.validated), bench_truth),
-        "degradation": degradation_summary(_json(inputs.degradation), bench_truth),
+        "degradation": degradation_summary(_json(inputs.degradation)),
         "fit": fit_summary(_json(inputs.fit), _json(inputs.crossover)),
         "scenarios": scenarios,
     }

@@ -5,14 +5,8 @@
 
 rule preprocess_degradation:
     input:
-        # first: the bench's truth file, when the data came from the bench (comparison only)
-        unpack(
-            lambda wildcards: (
-                {"truth": raw_file("bench_truth", "json")}
-                if Path(raw_file("bench_truth", "json")).is_file()
-                else {}
-            )
-        ),
+        # the bench's truth file, when the data came from the bench (comparison only)
+        truth=bench_truth_file,
         validated=VALIDATED,
         runs=raw_file("runs"),
         polarization=raw_file("polarization"),

@@ -6,7 +6,7 @@ import pandas as pd
 
 from dmfcflow.crossover import CrossoverError, crossover_points, fit_crossover, plot_crossover
 from dmfcflow.plotting import savefig
-from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.rawdata import load_raw
 from dmfcflow.workflow_support import DmfcflowError, run, write_json
 
 log = logging.getLogger("dmfcflow.crossover")
@@ -14,10 +14,7 @@ log = logging.getLogger("dmfcflow.crossover")
 
 def main(snakemake):
     p = snakemake.params
-    try:
-        raw = load_raw(p.raw_dir)
-    except RawDataError as err:
-        raise DmfcflowError(str(err)) from None
+    raw = load_raw(p.raw_dir)
     comp = pd.read_csv(snakemake.input.compensated)
     area = raw.cell.get("active_area_cm2")
     try:

@@ -1,7 +1,6 @@
 """Staged regression of the semi-empirical model, CV and validation (rule fit_model)."""
 
 import logging
-from pathlib import Path
 
 import pandas as pd
 
@@ -40,7 +39,7 @@ def main(snakemake):
             bounds=p.bounds,
             box_j_A_cm2=p.box_j_A_cm2,
             box_grid_points=p.box_grid_points,
-            compare_bench=(Path(p.raw_dir) / "bench_truth.json").is_file(),
+            compare_bench=bool(snakemake.input.truth),
         )
     except idf.IdentificationError as err:
         raise DmfcflowError(

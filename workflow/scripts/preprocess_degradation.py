@@ -13,7 +13,7 @@ from dmfcflow.degradation import (
     plot_degradation,
 )
 from dmfcflow.plotting import savefig
-from dmfcflow.rawdata import RawDataError, load_raw
+from dmfcflow.rawdata import load_raw
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.preprocess")
@@ -21,10 +21,7 @@ log = logging.getLogger("dmfcflow.preprocess")
 
 def main(snakemake):
     p = snakemake.params
-    try:
-        raw = load_raw(p.raw_dir)
-    except RawDataError as err:
-        raise DmfcflowError(str(err)) from None
+    raw = load_raw(p.raw_dir)
     try:
         run_ids = degradation_run_ids(raw.runs)
         readings = curve_readings(raw.polarization, run_ids, p.j_A_cm2)
@@ -38,9 +35,8 @@ def main(snakemake):
         "j_A_cm2": list(p.j_A_cm2),
         "max_abs_compensation_V": float((table["V_comp_V"] - table["V_V"]).abs().max()),
     }
-    truth_file = Path(p.raw_dir) / "bench_truth.json"
-    if truth_file.is_file():  # data from the virtual bench: compare with the true rate
-        true_rate = json.loads(truth_file.read_text()).get("degradation", {}).get("rate_V_h")
+    for truth_file in snakemake.input.truth:  # data from the virtual bench: the true rate
+        true_rate = json.loads(Path(truth_file).read_text()).get("degradation", {}).get("rate_V_h")
         if true_rate:
             summary["bench_truth_rate_V_h"] = float(true_rate)
             summary["rate_relative_error"] = -fit.common_slope_V_h / float(true_rate) - 1.0

@@ -115,15 +115,6 @@ class Scenario:
             raise StrategyError(f"optimisation.j_grid_points: need >= 2 points, got {n_points}")
         return np.linspace(self.j_min_A_cm2, self.j_max_A_cm2, int(n_points))
 
-    def as_dict(self) -> dict:
-        return {
-            "V_set_V": self.V_set_V,
-            "j_min_A_cm2": self.j_min_A_cm2,
-            "j_max_A_cm2": self.j_max_A_cm2,
-            "band_pct": self.band_pct,
-            "margin_pct": self.margin_pct,
-        }
-
 
 @dataclass(frozen=True)
 class DecisionBounds:
