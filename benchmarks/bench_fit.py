@@ -15,10 +15,15 @@ import time
 
 import yaml
 
-from dmfcflow import identification as idf
-from dmfcflow.degradation import compensate, curve_readings, degradation_run_ids, fit_degradation
-from dmfcflow.parameters import load_parameter_set
-from dmfcflow.rawdata import load_raw
+from dmfcflow.data.degradation import (
+    compensate,
+    curve_readings,
+    degradation_run_ids,
+    fit_degradation,
+)
+from dmfcflow.data.rawdata import load_raw
+from dmfcflow.identification import core as idf
+from dmfcflow.model.parameters import load_parameter_set
 
 
 def measure(raw_dir: str, config: dict) -> dict:

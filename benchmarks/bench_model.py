@@ -15,8 +15,8 @@ import time
 
 import numpy as np
 
-from dmfcflow.model import voltage_grid
-from dmfcflow.parameters import published_parameters
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import voltage_grid
 
 
 def measure(n_points: int, n_j: int, repeats: int) -> dict:

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import yaml
 
-from dmfcflow.parameters import load_parameter_set, published_parameters
+from dmfcflow.model.parameters import load_parameter_set, published_parameters
 from dmfcflow.strategy import (
     DecisionBounds,
     Scenario,

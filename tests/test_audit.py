@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from dmfcflow import audit
-from dmfcflow.model import cell_voltage
-from dmfcflow.parameters import published_parameters
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import cell_voltage
 
 P = published_parameters()
 BOUNDS = {

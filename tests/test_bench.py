@@ -15,7 +15,7 @@ from dmfcflow.bench.calibration import design_points
 from dmfcflow.bench.cell import segment_properties, segment_voltage
 from dmfcflow.bench.channel import POLARIZATION_COLUMNS
 from dmfcflow.bench.dynamics import DynamicsParameters, step_response
-from dmfcflow.constants import FARADAY_C_MOL
+from dmfcflow.model.constants import FARADAY_C_MOL
 
 P = load_bench_parameters()
 X = design_points()

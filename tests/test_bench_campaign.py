@@ -23,8 +23,8 @@ from dmfcflow.bench.campaign import (
 from dmfcflow.bench.campaign_tables import DESIGN_RUNS, REFERENCE_RUNS, VALIDATION_RUNS
 from dmfcflow.bench.cell import area_specific_resistance
 from dmfcflow.bench.parameters import BenchParameters, write_bench_parameters
-from dmfcflow.model import area_specific_resistance as paper_asr
-from dmfcflow.parameters import published_parameters
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import area_specific_resistance as paper_asr
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = ROOT / "data" / "raw"
@@ -171,7 +171,7 @@ def test_regeneration_is_byte_identical(tmp_path, tables):
 
 def test_shipped_campaign_passes_validation():
     from dmfcflow.cli import main
-    from dmfcflow.rawdata import load_raw
+    from dmfcflow.data.rawdata import load_raw
 
     raw = load_raw(SHIPPED)
     assert len(raw.runs) == 70

@@ -14,7 +14,7 @@ from types import SimpleNamespace
 import pytest
 
 from dmfcflow.cli import SUBCOMMANDS, build_parser, main
-from dmfcflow.rawdata import RAW_FILES
+from dmfcflow.data.rawdata import RAW_FILES
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPT = REPO / "workflow" / "scripts" / "validate_raw.py"

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow import crossover as cx
-from dmfcflow.constants import FARADAY_C_MOL
+from dmfcflow.model import crossover as cx
+from dmfcflow.model.constants import FARADAY_C_MOL
 
 AREA = 9.483
 TRUE = cx.CrossoverModel(kx_ref=2.0e-8, E_x_K=1500.0, kappa_ref=0.25, E_L_K=1200.0, gamma_cm2_A=3.0)

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow import degradation as dg
+from dmfcflow.data import degradation as dg
 
 J_GRID = [0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06]
 

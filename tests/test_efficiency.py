@@ -4,8 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow import constants
-from dmfcflow.efficiency import (
+from dmfcflow.analysis.efficiency import (
     EfficiencyError,
     adaptive_gain,
     add_model_efficiency,
@@ -19,6 +18,7 @@ from dmfcflow.efficiency import (
     plot_efficiency,
     validation_summary,
 )
+from dmfcflow.model import constants
 
 
 def test_constants_and_voltage_equivalent():

@@ -14,9 +14,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow import identification as idf
-from dmfcflow.model import cell_voltage, closed_circuit_loss, limiting_current_density
-from dmfcflow.parameters import published_parameters
+from dmfcflow.identification import core as idf
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import (
+    cell_voltage,
+    closed_circuit_loss,
+    limiting_current_density,
+)
 
 SIGMA_V = 0.003
 PUB = published_parameters()

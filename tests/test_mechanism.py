@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow.mechanism import (
+from dmfcflow.analysis.mechanism import (
     MECHANISM_COLUMNS,
     StrategyFormatError,
     evaluation_points,

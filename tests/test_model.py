@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from dmfcflow.model import (
+from dmfcflow.model.parameters import ModelParameters, published_parameters
+from dmfcflow.model.semi_empirical import (
     area_specific_resistance,
     cell_voltage,
     closed_circuit_loss,
@@ -13,7 +14,6 @@ from dmfcflow.model import (
     open_circuit_voltage,
     voltage_grid,
 )
-from dmfcflow.parameters import ModelParameters, published_parameters
 
 P = published_parameters()
 

@@ -3,7 +3,7 @@
 import pandas as pd
 import pytest
 
-from dmfcflow.parameters import (
+from dmfcflow.model.parameters import (
     K_NAMES,
     ModelParameters,
     load_parameter_set,

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow.rawdata import (
+from dmfcflow.data.rawdata import (
     MAX_PROBLEMS_PER_FILE,
     PHYSICAL_LIMITS,
     PURPOSES,

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow.response import (
+from dmfcflow.analysis.response import (
     StepResponseError,
     changed_quantities,
     plot_response,

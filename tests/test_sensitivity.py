@@ -8,10 +8,10 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from dmfcflow.design import PAPER_DESIGN_LEVELS, DesignError, snap_runs
-from dmfcflow.model import cell_voltage
-from dmfcflow.parameters import published_parameters
-from dmfcflow.sensitivity import (
+from dmfcflow.data.design import PAPER_DESIGN_LEVELS, DesignError, snap_runs
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import cell_voltage
+from dmfcflow.sensitivity.core import (
     SensitivityError,
     anova_main_effects,
     apply_missing_treatment,

@@ -18,7 +18,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from dmfcflow.parameters import published_parameters
+from dmfcflow.model.parameters import published_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -116,7 +116,7 @@ def test_reports_executed_without_errors(run_dirs):
 
 
 def test_summary_matches_its_schema_and_artifacts(run_dirs):
-    from dmfcflow.summary import check_summary
+    from dmfcflow.report.summary import check_summary
 
     first, _, _ = run_dirs
     summary = json.loads((first / "results/summary.json").read_text())

@@ -15,9 +15,9 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import minimize
 
-from .model import OPERATING_POINT_COLUMNS, cell_voltage, voltage_grid
-from .parameters import K_NAMES, ModelParameters
-from .plotting import plt
+from dmfcflow.model.parameters import K_NAMES, ModelParameters
+from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS, cell_voltage, voltage_grid
+from dmfcflow.report.plotting import plt
 
 PAPER = "Yang et al., Energy Convers. Manag."
 

@@ -53,7 +53,7 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
 
 
 def _validate(args: argparse.Namespace) -> int:
-    from dmfcflow.rawdata import format_summary, load_raw, summarize
+    from dmfcflow.data.rawdata import format_summary, load_raw, summarize
     from dmfcflow.workflow_support import write_json
 
     summary = summarize(load_raw(args.raw_dir))
@@ -77,7 +77,7 @@ def _configure_parameters(parser: argparse.ArgumentParser) -> None:
 
 
 def _parameters(args: argparse.Namespace) -> int:
-    from dmfcflow.parameters import (
+    from dmfcflow.model.parameters import (
         PARAMETER_NAMES,
         load_parameter_set,
         shipped_parameter_sets,

@@ -1,12 +1,12 @@
-"""Efficiency along every curve of one scenario (thin wrapper around dmfcflow.efficiency)."""
+"""Efficiency along every curve of one scenario (wraps dmfcflow.analysis.efficiency)."""
 
 import logging
 
 import pandas as pd
 
-from dmfcflow import efficiency
-from dmfcflow.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
-from dmfcflow.crossover import CrossoverModel
+from dmfcflow.analysis import efficiency
+from dmfcflow.model.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
+from dmfcflow.model.crossover import CrossoverModel
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")

@@ -2,11 +2,11 @@
 
 import logging
 
-from dmfcflow import efficiency
-from dmfcflow.crossover import CrossoverModel
-from dmfcflow.model import cell_voltage
-from dmfcflow.parameters import load_parameter_set
-from dmfcflow.rawdata import load_raw
+from dmfcflow.analysis import efficiency
+from dmfcflow.data.rawdata import load_raw
+from dmfcflow.model.crossover import CrossoverModel
+from dmfcflow.model.parameters import load_parameter_set
+from dmfcflow.model.semi_empirical import cell_voltage
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")

@@ -3,7 +3,7 @@
 import json
 import logging
 
-from dmfcflow import mechanism
+from dmfcflow.analysis import mechanism
 from dmfcflow.bench import BenchInputError, load_bench_parameters, simulate
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 

@@ -1,9 +1,9 @@
-"""Voltage change and response times of the step experiments (dmfcflow.response)."""
+"""Voltage change and response times of the step experiments (dmfcflow.analysis.response)."""
 
 import logging
 
-from dmfcflow import response
-from dmfcflow.rawdata import load_raw
+from dmfcflow.analysis import response
+from dmfcflow.data.rawdata import load_raw
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
 log = logging.getLogger("dmfcflow.analysis")

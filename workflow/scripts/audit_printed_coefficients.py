@@ -3,8 +3,8 @@
 import logging
 
 from dmfcflow import audit
-from dmfcflow.parameters import load_parameter_set
-from dmfcflow.plotting import savefig
+from dmfcflow.model.parameters import load_parameter_set
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.audit")

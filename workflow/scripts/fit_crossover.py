@@ -4,12 +4,12 @@ import logging
 
 import pandas as pd
 
-from dmfcflow.crossover import CrossoverError, crossover_points, fit_crossover, plot_crossover
-from dmfcflow.plotting import savefig
-from dmfcflow.rawdata import load_raw
+from dmfcflow.data.rawdata import load_raw
+from dmfcflow.model.crossover import CrossoverError, crossover_points, fit_crossover, plot_crossover
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_json
 
-log = logging.getLogger("dmfcflow.crossover")
+log = logging.getLogger("dmfcflow.model.crossover")
 
 
 def main(snakemake):

@@ -4,11 +4,11 @@ import logging
 
 import pandas as pd
 
-from dmfcflow import identification as idf
-from dmfcflow.degradation import COMPENSATED_COLUMNS
-from dmfcflow.parameters import load_parameter_set
-from dmfcflow.plotting import savefig
-from dmfcflow.rawdata import load_raw
+from dmfcflow.data.degradation import COMPENSATED_COLUMNS
+from dmfcflow.data.rawdata import load_raw
+from dmfcflow.identification import core as idf
+from dmfcflow.model.parameters import load_parameter_set
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.fit")

@@ -4,7 +4,7 @@ import json
 import logging
 from pathlib import Path
 
-from dmfcflow.degradation import (
+from dmfcflow.data.degradation import (
     DegradationError,
     compensate,
     curve_readings,
@@ -12,8 +12,8 @@ from dmfcflow.degradation import (
     fit_degradation,
     plot_degradation,
 )
-from dmfcflow.plotting import savefig
-from dmfcflow.rawdata import load_raw
+from dmfcflow.data.rawdata import load_raw
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.preprocess")

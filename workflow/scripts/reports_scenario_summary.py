@@ -1,6 +1,6 @@
 """One scenario's headline numbers -> results/summary/{scenario}.json."""
 
-from dmfcflow.summary import scenario_summary_from_files
+from dmfcflow.report.summary import scenario_summary_from_files
 from dmfcflow.workflow_support import run, write_json
 
 

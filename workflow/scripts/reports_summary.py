@@ -1,9 +1,9 @@
-"""results/summary.json and results/paper_comparison.csv (thin wrapper around dmfcflow.summary)."""
+"""results/summary.json and results/paper_comparison.csv (wraps dmfcflow.report.summary)."""
 
 import json
 from pathlib import Path
 
-from dmfcflow.summary import build_summary, check_summary
+from dmfcflow.report.summary import build_summary, check_summary
 from dmfcflow.workflow_support import run, write_csv, write_json
 
 

@@ -1,14 +1,14 @@
-"""Main-effects study of the design runs (thin wrapper around dmfcflow.sensitivity)."""
+"""Main-effects study of the design runs (thin wrapper around dmfcflow.sensitivity.core)."""
 
 import logging
 
 import pandas as pd
 
-from dmfcflow.design import DesignError
-from dmfcflow.sensitivity import SensitivityError, main_effects_study, plot_main_effects
+from dmfcflow.data.design import DesignError
+from dmfcflow.sensitivity.core import SensitivityError, main_effects_study, plot_main_effects
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
-log = logging.getLogger("dmfcflow.sensitivity")
+log = logging.getLogger("dmfcflow.sensitivity.core")
 
 
 def main(snakemake):

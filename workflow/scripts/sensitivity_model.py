@@ -2,11 +2,11 @@
 
 import logging
 
-from dmfcflow import sensitivity as sens
-from dmfcflow.parameters import load_parameter_set
+from dmfcflow.model.parameters import load_parameter_set
+from dmfcflow.sensitivity import core as sens
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
-log = logging.getLogger("dmfcflow.sensitivity")
+log = logging.getLogger("dmfcflow.sensitivity.core")
 
 
 def main(snakemake):

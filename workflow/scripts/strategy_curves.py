@@ -1,6 +1,6 @@
 """Curves of the strategies and the unoptimised cases -> curves.csv and the figures."""
 
-from dmfcflow.plotting import savefig
+from dmfcflow.report.plotting import savefig
 from dmfcflow.strategy import model_voltage_fn
 from dmfcflow.strategy.curves import strategy_curves
 from dmfcflow.strategy.figures import convergence_figure, strategies_figure

@@ -4,7 +4,7 @@ import json
 
 import pandas as pd
 
-from dmfcflow.plotting import savefig
+from dmfcflow.report.plotting import savefig
 from dmfcflow.strategy import Scenario
 from dmfcflow.strategy.figures import scenarios_figure
 from dmfcflow.strategy.io import load_strategy

@@ -2,7 +2,7 @@
 
 import logging
 
-from dmfcflow.rawdata import format_summary, load_raw, summarize
+from dmfcflow.data.rawdata import format_summary, load_raw, summarize
 from dmfcflow.workflow_support import run, write_json
 
 

@@ -10,7 +10,7 @@ See :mod:`dmfcflow.bench.cell` (through-plane model, with equations and referenc
 :mod:`dmfcflow.bench.calibration` and :mod:`dmfcflow.bench.campaign`.
 """
 
-from .channel import (
+from dmfcflow.bench.channel import (
     BenchInputError,
     BenchSolution,
     SteadyState,
@@ -20,7 +20,7 @@ from .channel import (
     simulate,
     solve,
 )
-from .parameters import BenchParameterError, BenchParameters, load_bench_parameters
+from dmfcflow.bench.parameters import BenchParameterError, BenchParameters, load_bench_parameters
 
 __all__ = [
     "BenchInputError",

@@ -21,13 +21,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from .. import __version__
-from ..model import area_specific_resistance as paper_asr
-from ..model import open_circuit_voltage as paper_ocv
-from ..parameters import published_parameters
-from .campaign_tables import DESIGN_RUNS, REFERENCE_RUNS
-from .channel import solve
-from .parameters import T_REF_K, BenchParameters
+from dmfcflow import __version__
+from dmfcflow.bench.campaign_tables import DESIGN_RUNS, REFERENCE_RUNS
+from dmfcflow.bench.channel import solve
+from dmfcflow.bench.parameters import T_REF_K, BenchParameters
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import area_specific_resistance as paper_asr
+from dmfcflow.model.semi_empirical import open_circuit_voltage as paper_ocv
 
 #: Table 2 of the paper: (case, T_K, C_M, F_M, F_A, j_A_cm2, V_V reported).
 TABLE2_TARGETS: tuple[tuple[str, float, float, float, float, float, float], ...] = (
@@ -190,7 +190,7 @@ def calibrate(
     p = _unpack(sol.x, names, base)
     r_ocv, r2, v2 = _residual_parts(p, X)
     T = np.linspace(298.0, 343.0, 46)
-    from .cell import area_specific_resistance
+    from dmfcflow.bench.cell import area_specific_resistance
 
     asr_res = area_specific_resistance(T, p) - paper_asr(T, published_parameters())
     p = p.replace(

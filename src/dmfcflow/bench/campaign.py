@@ -32,13 +32,18 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from .. import __version__
-from ..workflow_support import write_csv, write_json
-from .campaign_tables import DESIGN_LEVELS, DESIGN_RUNS, REFERENCE_RUNS, VALIDATION_RUNS
-from .cell import area_specific_resistance
-from .channel import _params, solve
-from .dynamics import FACTORS, DynamicsParameters, step_response
-from .parameters import BenchParameters
+from dmfcflow import __version__
+from dmfcflow.bench.campaign_tables import (
+    DESIGN_LEVELS,
+    DESIGN_RUNS,
+    REFERENCE_RUNS,
+    VALIDATION_RUNS,
+)
+from dmfcflow.bench.cell import area_specific_resistance
+from dmfcflow.bench.channel import _params, solve
+from dmfcflow.bench.dynamics import FACTORS, DynamicsParameters, step_response
+from dmfcflow.bench.parameters import BenchParameters
+from dmfcflow.workflow_support import write_csv, write_json
 
 GENERATOR_VERSION = "1.0.0"
 

@@ -48,10 +48,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import FARADAY_C_MOL
-from ..constants import GAS_CONSTANT_J_MOL_K as R_J_MOL_K
-from ..constants import STANDARD_MOLAR_VOLUME_CM3_MOL as MOLAR_VOLUME_CM3_MOL
-from .parameters import T_REF_K, BenchParameters
+from dmfcflow.bench.parameters import T_REF_K, BenchParameters
+from dmfcflow.model.constants import FARADAY_C_MOL
+from dmfcflow.model.constants import GAS_CONSTANT_J_MOL_K as R_J_MOL_K
+from dmfcflow.model.constants import STANDARD_MOLAR_VOLUME_CM3_MOL as MOLAR_VOLUME_CM3_MOL
 
 F = FARADAY_C_MOL
 SIX_F = 6.0 * F

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .cell import (
+from dmfcflow.bench.cell import (
     SIX_F,
     SegmentProperties,
     air_molar_flow,
@@ -42,7 +42,7 @@ from .cell import (
     segment_jacobian,
     segment_properties,
 )
-from .parameters import BenchParameters, load_bench_parameters
+from dmfcflow.bench.parameters import BenchParameters, load_bench_parameters
 
 #: Cell voltage (V) below which a request counts as limited: the cell would be driven
 #: into reversal, which no electronic load does to a single cell.

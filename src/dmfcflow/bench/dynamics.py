@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .channel import solve
-from .parameters import BenchParameters
+from dmfcflow.bench.channel import solve
+from dmfcflow.bench.parameters import BenchParameters
 
 FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 

@@ -7,8 +7,8 @@
 * :mod:`.curves`, :mod:`.plant`, :mod:`.figures` -- curves, bench check, figures
 """
 
-from .adaptive import solve_adaptive
-from .problems import (
+from dmfcflow.strategy.adaptive import solve_adaptive
+from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
     Scenario,
@@ -16,9 +16,9 @@ from .problems import (
     StrategyError,
     model_voltage_fn,
 )
-from .reference import certify, reference_adaptive, reference_regular
-from .regular import solve_regular
-from .runner import ALGORITHM_NAMES, SolveResult, solve
+from dmfcflow.strategy.reference import certify, reference_adaptive, reference_regular
+from dmfcflow.strategy.regular import solve_regular
+from dmfcflow.strategy.runner import ALGORITHM_NAMES, SolveResult, solve
 
 __all__ = [
     "ALGORITHM_NAMES",

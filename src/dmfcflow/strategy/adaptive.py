@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .problems import (
+from dmfcflow.strategy.problems import (
     DecisionBounds,
     Scenario,
     SectionProblem,
@@ -24,8 +24,8 @@ from .problems import (
     operating_point_vector,
     relative_deviation,
 )
-from .regular import strategy_header
-from .runner import solve
+from dmfcflow.strategy.regular import strategy_header
+from dmfcflow.strategy.runner import solve
 
 
 def section_record(x, j_grid, i_start: int, i_end: int, voltage_fn: VoltageFn) -> dict:

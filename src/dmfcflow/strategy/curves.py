@@ -7,8 +7,13 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from ..model import OPERATING_POINT_COLUMNS
-from .problems import Scenario, VoltageFn, operating_point_vector, relative_deviation
+from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
+from dmfcflow.strategy.problems import (
+    Scenario,
+    VoltageFn,
+    operating_point_vector,
+    relative_deviation,
+)
 
 CURVE_COLUMNS: tuple[str, ...] = (
     "strategy",

@@ -6,9 +6,9 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from .. import plotting  # noqa: F401  (shared style)
-from ..plotting import COLORS, plt
-from .problems import Scenario
+from dmfcflow.report import plotting  # noqa: F401  (shared style)
+from dmfcflow.report.plotting import COLORS, plt
+from dmfcflow.strategy.problems import Scenario
 
 
 def _band(ax, scenario: Scenario):

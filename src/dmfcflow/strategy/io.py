@@ -6,8 +6,8 @@ import json
 from collections.abc import Mapping
 from pathlib import Path
 
-from ..parameters import ModelParameters, load_parameter_set
-from .problems import DecisionBounds, Scenario, StrategyError
+from dmfcflow.model.parameters import ModelParameters, load_parameter_set
+from dmfcflow.strategy.problems import DecisionBounds, Scenario, StrategyError
 
 STRATEGY_KEYS: dict[str, tuple[str, ...]] = {
     "regular": ("scenario", "algorithm", "status", "operating_point", "deviation_pct"),
@@ -48,7 +48,7 @@ def scenario_and_bounds(
 
 def check_cases(cases: Mapping) -> dict:
     """The reference_cases config section, each with the four operating-point keys."""
-    from ..model import OPERATING_POINT_COLUMNS
+    from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
 
     out = {}
     for name, op in cases.items():

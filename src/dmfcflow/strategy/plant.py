@@ -12,9 +12,9 @@ from collections.abc import Callable, Mapping
 import numpy as np
 import pandas as pd
 
-from ..model import OPERATING_POINT_COLUMNS
-from .curves import strategy_pieces
-from .problems import (
+from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
+from dmfcflow.strategy.curves import strategy_pieces
+from dmfcflow.strategy.problems import (
     Scenario,
     VoltageFn,
     deviation_summary,
@@ -46,7 +46,7 @@ def bench_plant(degradation_h: float = 0.0, params=None) -> PlantFn:
     model's data were compensated to. Points at/after the bench's limiting current come
     back as NaN with ``limited`` True.
     """
-    from ..bench import load_bench_parameters, solve
+    from dmfcflow.bench import load_bench_parameters, solve
 
     bench_params = load_bench_parameters() if params is None else params
 

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from pymoo.core.problem import Problem
 
-from ..model import OPERATING_POINT_COLUMNS, voltage_grid
-from ..parameters import ModelParameters
+from dmfcflow.model.parameters import ModelParameters
+from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS, voltage_grid
 
 VoltageFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 

@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize
 
-from .adaptive import assemble_adaptive, section_record
-from .problems import (
+from dmfcflow.strategy.adaptive import assemble_adaptive, section_record
+from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
     Scenario,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .problems import (
+from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
     Scenario,
@@ -13,7 +13,7 @@ from .problems import (
     operating_point_dict,
     relative_deviation,
 )
-from .runner import solve
+from dmfcflow.strategy.runner import solve
 
 
 def strategy_header(scenario: Scenario, algorithm: str, strategy: str, seed) -> dict:

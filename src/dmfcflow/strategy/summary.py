@@ -6,8 +6,8 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from .plant import plant_summary
-from .problems import Scenario
+from dmfcflow.strategy.plant import plant_summary
+from dmfcflow.strategy.problems import Scenario
 
 SUMMARY_COLUMNS: tuple[str, ...] = (
     "scenario",

@@ -18,13 +18,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .constants import (
+from dmfcflow.model.constants import (
     ELECTRONS_PER_METHANOL,
     FARADAY_C_MOL,
     LHV_METHANOL_LIQUID_KJ_MOL,
     voltage_equivalent_V,
 )
-from .crossover import flux_from_co2
+from dmfcflow.model.crossover import flux_from_co2
 
 OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 CURVE_COLUMNS = ("strategy", "algorithm", "j_A_cm2", "V_V", "T_K", "C_M_mol_L")
@@ -275,7 +275,7 @@ def _curve_label(strategy: str, algorithm: str) -> str:
 
 def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str = "") -> None:
     """eta(j) of every curve (paper Fig. 9 bottom) and the mean eta per curve."""
-    from .plotting import plt, savefig
+    from dmfcflow.report.plotting import plt, savefig
 
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8), width_ratios=[3, 2])
     colours = {"regular": "C0", "adaptive": "C1"}
@@ -310,7 +310,7 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str =
 
 def plot_validation(points: pd.DataFrame, path) -> None:
     """Measured (CO2-based) vs model efficiency of the validation runs."""
-    from .plotting import plt, savefig
+    from dmfcflow.report.plotting import plt, savefig
 
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
     for i, (run_id, group) in enumerate(points.groupby("run_id", sort=True)):

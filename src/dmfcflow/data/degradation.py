@@ -284,7 +284,7 @@ def degradation_run_ids(runs: pd.DataFrame, purpose: str = "degradation") -> lis
 
 def plot_degradation(readings: pd.DataFrame, fit: DegradationFit, compensated: pd.DataFrame):
     """Figure: readings vs hours with OLS lines; degradation curves before/after."""
-    from .plotting import COLORS, plt
+    from dmfcflow.report.plotting import COLORS, plt
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.0, 3.6))
     for i, row in enumerate(fit.table.itertuples()):

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .parameters import ModelParameters
+from dmfcflow.model.parameters import ModelParameters
 
 OPERATING_POINT_COLUMNS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 

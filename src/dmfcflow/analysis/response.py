@@ -276,7 +276,7 @@ def relative_traces(steps: pd.DataFrame, step_response: pd.DataFrame) -> pd.Data
 
 def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
     """Voltage against time from each step with levels and t63/t90 (paper Fig. 10)."""
-    from .plotting import plt, savefig
+    from dmfcflow.report.plotting import plt, savefig
 
     n = max(len(table), 1)
     ncols = min(n, 3)

@@ -44,14 +44,14 @@ import pandas as pd
 import statsmodels.api as sm
 from scipy.optimize import least_squares
 
-from .model import (
+from dmfcflow.model.parameters import K_NAMES, ModelParameters
+from dmfcflow.model.semi_empirical import (
     area_specific_resistance,
     cell_voltage,
     closed_circuit_loss,
     open_circuit_voltage,
     voltage_grid,
 )
-from .parameters import K_NAMES, ModelParameters
 
 T_REF_K = 323.0
 POINT_COLUMNS = ("run_id", "T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm", "j_A_cm2")
@@ -601,7 +601,7 @@ def fit_staged(
     cc = fit_closed_circuit_arrays(X, d, starts, max_nfev=max_nfev)
     params = partial.replace(name="fitted", **cc.values)
     params = ModelParameters(
-        params.k, params.V_th_V, "fitted", "identified by dmfcflow.identification.fit_staged"
+        params.k, params.V_th_V, "fitted", "identified by dmfcflow.identification.core.fit_staged"
     )
     r_cc = -(X.y - (_design(cc.theta, d, X)[0] @ cc.beta))
     n, p_eff = len(r_cc), len(LINEAR_NAMES) + len(NONLINEAR_NAMES)
@@ -857,7 +857,7 @@ def _model_line(row, params: ModelParameters, j_max: float, n: int = 120):
 
 def plot_parity(residuals: pd.DataFrame):
     """Measured (compensated) against modelled voltage, by role; CV predictions too."""
-    from .plotting import COLORS, plt
+    from dmfcflow.report.plotting import COLORS, plt
 
     fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.8), sharex=True, sharey=True)
     for ax, col, title in (
@@ -882,7 +882,7 @@ def plot_parity(residuals: pd.DataFrame):
 
 def plot_runs(points: pd.DataFrame, params: ModelParameters, voltage_column="V_comp_V"):
     """Small multiples: every run's compensated curve (dots) and the model (line)."""
-    from .plotting import COLORS, plt
+    from dmfcflow.report.plotting import COLORS, plt
 
     order = {"design": 0, "degradation": 1, "validation": 2, "reference": 3}
     runs = points.drop_duplicates("run_id")
@@ -913,7 +913,7 @@ def plot_runs(points: pd.DataFrame, params: ModelParameters, voltage_column="V_c
 
 def plot_validation(points: pd.DataFrame, params: ModelParameters, voltage_column="V_comp_V"):
     """Paper Fig. 8: model lines and measured dots of the validation cases."""
-    from .plotting import COLORS, plt
+    from dmfcflow.report.plotting import COLORS, plt
 
     fig, ax = plt.subplots(figsize=(4.8, 3.8))
     runs = points.drop_duplicates("run_id").sort_values("run_id")

@@ -2,7 +2,7 @@
 
 A parameter set is a YAML file with a ``name``, a ``citation`` and one entry per
 parameter (``value``, ``unit``, ``description``, ``citation``). The shipped sets live in
-``dmfcflow/parameter_sets/``; a user's own set is any file of the same shape, or the
+``dmfcflow/model/parameter_sets/``; a user's own set is any file of the same shape, or the
 ``coefficients.csv`` written by the fit stage.
 """
 
@@ -122,7 +122,7 @@ def _from_document(doc: dict, source: str) -> ModelParameters:
 
 def shipped_parameter_sets() -> list[str]:
     """Names of the parameter sets shipped with the package."""
-    folder = resources.files("dmfcflow") / "parameter_sets"
+    folder = resources.files("dmfcflow") / "model" / "parameter_sets"
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
@@ -144,7 +144,7 @@ def load_parameter_set(name_or_path: str | Path) -> ModelParameters:
         )
     if path.suffix.lower() in (".yaml", ".yml") and path.exists():
         return _from_document(yaml.safe_load(path.read_text()), str(path))
-    shipped = resources.files("dmfcflow") / "parameter_sets" / f"{name_or_path}.yaml"
+    shipped = resources.files("dmfcflow") / "model" / "parameter_sets" / f"{name_or_path}.yaml"
     if not shipped.is_file():
         raise FileNotFoundError(
             f"no parameter set {str(name_or_path)!r}: not a file, and not one of the "

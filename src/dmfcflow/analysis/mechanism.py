@@ -252,7 +252,7 @@ def _location(point: str) -> str:
 
 def plot_mechanism(table: pd.DataFrame, path, title: str = "") -> None:
     """Mean and standard deviation of the interface concentration vs j (paper Fig. 6)."""
-    from .plotting import plt, savefig
+    from dmfcflow.report.plotting import plt, savefig
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     colours = {"regular": "C0", "adaptive": "C1"}
@@ -280,7 +280,7 @@ def plot_mechanism(table: pd.DataFrame, path, title: str = "") -> None:
 
 def plot_profiles(profiles: pd.DataFrame, path, title: str = "") -> None:
     """Interface concentration along the channel at every evaluation point (cf. Fig. 5)."""
-    from .plotting import plt, savefig
+    from dmfcflow.report.plotting import plt, savefig
 
     algorithms = list(dict.fromkeys(profiles["algorithm"])) or ["none"]
     locations = list(

@@ -30,9 +30,9 @@ from itertools import product
 import numpy as np
 import pandas as pd
 
-from .design import FACTORS, check_levels, snap_runs
-from .model import cell_voltage, voltage_grid
-from .parameters import ModelParameters
+from dmfcflow.data.design import FACTORS, check_levels, snap_runs
+from dmfcflow.model.parameters import ModelParameters
+from dmfcflow.model.semi_empirical import cell_voltage, voltage_grid
 
 MISSING_TREATMENTS: tuple[str, ...] = ("drop", "drop_run", "error")
 
@@ -658,7 +658,7 @@ def plot_main_effects(effects: pd.DataFrame, path) -> None:
     Level means joined by a line (hollow markers where runs were left out, with the
     count), the least-squares means as small crosses, the grand mean dashed.
     """
-    from .plotting import COLORS, plt, savefig
+    from dmfcflow.report.plotting import COLORS, plt, savefig
 
     j_refs = sorted(effects["j_ref_A_cm2"].unique())
     fig, axes = plt.subplots(
@@ -716,7 +716,7 @@ def plot_main_effects(effects: pd.DataFrame, path) -> None:
 
 def plot_model_sweeps(sweeps: pd.DataFrame, centre: Mapping[str, float], path) -> None:
     """One panel per factor: model voltage along the one-factor sweep, one line per j."""
-    from .plotting import plt, savefig
+    from dmfcflow.report.plotting import plt, savefig
 
     fig, axes = plt.subplots(1, len(FACTORS), figsize=(2.4 * len(FACTORS), 2.6), sharey=True)
     for ax, f in zip(axes, FACTORS, strict=True):

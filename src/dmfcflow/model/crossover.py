@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
-from .constants import FARADAY_C_MOL, STANDARD_MOLAR_VOLUME_CM3_MOL
+from dmfcflow.model.constants import FARADAY_C_MOL, STANDARD_MOLAR_VOLUME_CM3_MOL
 
 T_REF_K = 323.15
 FORM = (
@@ -210,7 +210,7 @@ def fit_crossover(points: pd.DataFrame, max_nfev: int = 2000) -> CrossoverModel:
 
 def plot_crossover(points: pd.DataFrame, model: CrossoverModel):
     """Measured crossover flux (dots) against j with the model (lines), by run."""
-    from .plotting import COLORS, plt
+    from dmfcflow.report.plotting import COLORS, plt
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8.5, 3.6))
     pred = model.flux_mol_s_cm2(points["j_A_cm2"], points["T_K"], points["C_M_mol_L"])

@@ -13,7 +13,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .model import OPERATING_POINT_COLUMNS
+from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
 
 FACTORS: tuple[str, ...] = OPERATING_POINT_COLUMNS
 

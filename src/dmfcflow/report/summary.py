@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import __version__
+from dmfcflow import __version__
 
 OP_KEYS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 
