@@ -22,7 +22,7 @@ from dmfcflow.data.degradation import (
     fit_degradation,
 )
 from dmfcflow.data.rawdata import load_raw
-from dmfcflow.identification import core as idf
+from dmfcflow import identification as idf
 from dmfcflow.model.parameters import load_parameter_set
 
 

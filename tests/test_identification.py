@@ -14,9 +14,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow.identification import core as idf
+from dmfcflow import identification as idf
+from dmfcflow.identification.stages import open_circuit_design
+from dmfcflow.identification.varpro import ClosedCircuitData, design_matrix
 from dmfcflow.model.parameters import published_parameters
 from dmfcflow.model.semi_empirical import (
+    area_specific_resistance,
     cell_voltage,
     closed_circuit_loss,
     limiting_current_density,
@@ -64,7 +67,7 @@ def synthetic_runs(p, n_runs, seed, sigma=SIGMA_V, prefix="S"):
 def synthetic_hfr(p, seed, rel_noise=0.01):
     rng = np.random.default_rng(seed)
     T = np.repeat([298.0, 308.0, 318.0, 328.0, 338.0, 343.0], 3)
-    R = np.asarray(idf.area_specific_resistance(T, p)) * np.exp(rng.normal(0, rel_noise, T.size))
+    R = np.asarray(area_specific_resistance(T, p)) * np.exp(rng.normal(0, rel_noise, T.size))
     return pd.DataFrame({"T_K": T, "asr_ohm_cm2": R})
 
 
@@ -91,9 +94,9 @@ def test_reparametrisation_reproduces_the_closed_circuit_loss():
     )
     cols = [frame[c].to_numpy() for c in ("j_A_cm2", "T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")]
     loss = closed_circuit_loss(*cols, PUB)
-    X = idf._Arrays.from_frame(frame.assign(V=0.0), 0.0, 0.0, "V")
+    X = ClosedCircuitData.from_frame(frame.assign(V=0.0), 0.0, 0.0, "V")
     theta, beta, d = idf.from_k(PUB)
-    B, frac = idf._design(theta, d, X)
+    B, frac = design_matrix(theta, d, X)
     assert np.all(frac < 1)
     np.testing.assert_allclose(B @ beta, loss, rtol=1e-9, atol=1e-9)
     back = idf.to_k(theta, beta, d)
@@ -113,7 +116,7 @@ def test_open_circuit_stage_equals_closed_form_least_squares():
     )
     ocv["V_comp_V"] = 0.6 + 1e-4 * (ocv["T_K"] - 320) + rng.normal(0, 0.004, n)
     stage = idf.fit_open_circuit(ocv, V_th_V=1.21)
-    X = idf.open_circuit_design(ocv["T_K"], ocv["C_M_mol_L"], ocv["F_A_sccm"])
+    X = open_circuit_design(ocv["T_K"], ocv["C_M_mol_L"], ocv["F_A_sccm"])
     y = ocv["V_comp_V"].to_numpy() - 1.21
     beta = np.linalg.solve(X.T @ X, X.T @ y)
     resid = y - X @ beta
@@ -137,7 +140,7 @@ def test_resistance_stage_recovers_arrhenius_product():
     assert abs(noisy.values["k6"] - truth["k6"]) < 4 * noisy.std_errors["k6"]
     T = np.linspace(298, 343, 10)
     R_fit = noisy.values["k5"] * np.exp(noisy.values["k6"] / T)
-    np.testing.assert_allclose(R_fit, idf.area_specific_resistance(T, truth), rtol=0.01)
+    np.testing.assert_allclose(R_fit, area_specific_resistance(T, truth), rtol=0.01)
     assert any("k5*exp(k7)" in w for w in noisy.warnings)
 
 
@@ -219,3 +222,106 @@ def test_box_check_counts_finite_points():
     finite = np.isfinite(cell_voltage(0.06, X[:, 0], X[:, 1], X[:, 2], X[:, 3], truth))
     assert box["per_j"][0]["fraction_finite"] == pytest.approx(finite.mean())
     assert 0 < box["per_j"][0]["fraction_finite"] < 1  # C_M = 0.25 limits below 0.06
+
+
+BOX = {
+    "T_K": (298, 343),
+    "C_M_mol_L": (0.25, 2),
+    "F_M_ccm": (3.5, 5.5),
+    "F_A_sccm": (81.2, 140.8),
+}
+
+
+def test_identify_returns_the_typed_result_used_downstream():
+    truth = truth_parameters()
+    train = synthetic_runs(truth, 16, seed=21).assign(purpose="design")
+    val = synthetic_runs(truth, 3, seed=22, prefix="V").assign(purpose="validation")
+    other = synthetic_runs(truth, 2, seed=23, prefix="R").assign(purpose="reference")
+    comp = pd.concat([train, val, other], ignore_index=True).assign(t_h=1.0)
+    result = idf.identify(
+        comp,
+        synthetic_hfr(truth, 2),
+        PUB,
+        train_purposes=["design"],
+        validation_purposes=["validation"],
+        V_th_V=1.21,
+        n_starts=1,
+        seed=0,
+        max_nfev=400,
+        n_screened=0,
+        n_screen=0,
+        cv_folds=2,
+        cv_n_starts=0,
+        bounds=BOX,
+        box_j_A_cm2=[0.06],
+        box_grid_points=3,
+    )
+    assert isinstance(result, idf.IdentificationResult)
+    assert isinstance(result.fit, idf.FitResult)
+    assert result.params is result.fit.params
+    assert result.coefficients is result.fit.coefficients
+    assert list(result.coefficients.columns) == [
+        "name",
+        "value",
+        "std_error",
+        "unit",
+        "stage",
+        "status",
+    ]
+    assert len(result.train) == len(train)
+    assert set(result.validation["run_id"]) == {"V00", "V01", "V02"}
+    assert (result.validation["role"] == "validation").all()
+    roles = result.residuals.groupby("role")["run_id"].nunique().to_dict()
+    assert roles == {"train": 16, "validation": 3, "held_out": 2}
+    for col in ("V_model_V", "residual_V", "V_cv_V", "cv_residual_V"):
+        assert col in result.residuals.columns
+    # CV predictions exist for the training points only (NaN past a fold's limit)
+    s = result.summary
+    cv_train = result.residuals.loc[result.residuals["role"] == "train", "V_cv_V"]
+    n_nan = s["cross_validation"]["n_nonfinite_predictions"]
+    assert cv_train.notna().sum() == len(train) - n_nan > 0.9 * len(train)
+    assert result.residuals.loc[result.residuals["role"] != "train", "V_cv_V"].isna().all()
+    for key in ("training", "cross_validation", "validation", "held_out"):
+        assert np.isfinite(s["rmse_V"][key])
+    assert s["rmse_V"]["training"] <= 1.5 * SIGMA_V
+    assert s["rmse_V"]["validation"] == pytest.approx(
+        idf.rmse(result.validation["V_model_V"] - result.validation["V_comp_V"])
+    )
+    assert s["condition_number_fitted_parametrisation"] > 0
+    assert isinstance(s["warnings"], list) and s["warnings"]
+    assert s["decision_box"]["n_points"] == 3**4
+    assert s["n_points"] == {"train": len(train), "validation": len(val), "held_out": len(other)}
+    assert s["published_set"] == PUB.name
+    assert "bench_comparison" not in s  # its own rule now
+    assert 0 < result.fit_seconds <= result.total_seconds
+
+
+def test_bench_comparison_uses_the_parameter_file_it_is_given(tmp_path):
+    from importlib.resources import files
+
+    import yaml
+
+    shipped = files("dmfcflow") / "bench" / "calibrated.yaml"
+    doc = yaml.safe_load(shipped.read_text())
+    doc["parameters"]["asr_ref_ohm_cm2"]["value"] *= 3.0
+    doc["name"] = "more resistive bench"
+    modified = tmp_path / "bench.yaml"
+    modified.write_text(yaml.safe_dump(doc))
+    base = idf.bench_grid(PUB, str(shipped), BOX, j_A_cm2=0.04, n_per_axis=2)
+    other = idf.bench_grid(PUB, modified, BOX, j_A_cm2=0.04, n_per_axis=2)
+    # same grid and the same model voltages; only the bench side changes
+    np.testing.assert_array_equal(base["V_model_V"], other["V_model_V"])
+    both = np.isfinite(base["V_bench_V"]) & np.isfinite(other["V_bench_V"])
+    assert both.any()
+    # three times the resistance: a lower bench voltage at every point
+    drop = (base["V_bench_V"] - other["V_bench_V"])[both]
+    assert (drop > 1e-3).all()
+    a = idf.bench_comparison(base, 2)
+    b = idf.bench_comparison(other, 2)
+    assert a["n_points"] == b["n_points"] == 16
+    assert a["rmse_model_minus_bench_V"] != pytest.approx(b["rmse_model_minus_bench_V"], rel=1e-3)
+    # the summary is the grid's: RMSE over the points where both are finite
+    ok = np.isfinite(other["V_model_V"]) & np.isfinite(other["V_bench_V"])
+    assert b["rmse_model_minus_bench_V"] == pytest.approx(
+        idf.rmse((other["V_model_V"] - other["V_bench_V"])[ok])
+    )

@@ -1,12 +1,11 @@
-# Stage 4: staged regression of the semi-empirical model (SPEC §5.4, paper Sec. 2.2 and
-# 4.1), the crossover sub-model, and the choice of the coefficient set every later
-# stage uses (config model.coefficients: fitted | published).
+# Stage 4: staged regression of the semi-empirical model (paper Sec. 2.2, eq. 1, and its
+# validation, Sec. 4.1), the crossover sub-model, the comparison of the fitted model with
+# the configured virtual bench, and the choice of the coefficient set every later stage
+# uses (config model.coefficients: fitted | published).
 
 
 rule fit_model:
     input:
-        # the bench's truth file, when the data came from the bench (comparison only)
-        truth=bench_truth_file,
         validated=VALIDATED,
         compensated="results/preprocess/polarization_compensated.csv",
         hfr=raw_file("hfr"),
@@ -53,6 +52,26 @@ rule fit_model:
         box_j_A_cm2=config["fit"]["box_j_A_cm2"],
     script:
         "../scripts/fit_model.py"
+
+
+rule fit_bench_comparison:
+    input:
+        bench=BENCH_PARAMETERS,
+        coefficients=rules.fit_model.output.coefficients,
+    output:
+        summary="results/fit/bench_comparison.json",
+        grid="results/fit/bench_comparison.csv",
+    log:
+        "logs/fit/fit_bench_comparison.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        bounds=config["bounds"],
+        # a coarse grid of the decision box at one current density (A/cm2)
+        j_A_cm2=0.06,
+        grid_points=4,
+    script:
+        "../scripts/fit_bench_comparison.py"
 
 
 rule fit_crossover:
@@ -105,4 +124,6 @@ STAGE_TARGETS["fit"] = [
     *rules.fit_model.output,
     *rules.fit_crossover.output,
     ACTIVE_COEFFICIENTS,
+    # the model against the bench, when the raw data come from the bench
+    *(rules.fit_bench_comparison.output if bench_truth_file(None) else []),
 ]

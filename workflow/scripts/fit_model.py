@@ -6,7 +6,7 @@ import pandas as pd
 
 from dmfcflow.data.degradation import COMPENSATED_COLUMNS
 from dmfcflow.data.rawdata import load_raw
-from dmfcflow.identification import core as idf
+from dmfcflow import identification as idf
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
@@ -22,7 +22,7 @@ def main(snakemake):
         raise DmfcflowError(f"{snakemake.input.compensated}: missing column(s) {missing}")
     raw = load_raw(p.raw_dir)
     try:
-        fit, table, summary, train, (t_fit, t_total) = idf.identify(
+        result = idf.identify(
             comp,
             raw.hfr,
             load_parameter_set(p.published_set),
@@ -39,33 +39,32 @@ def main(snakemake):
             bounds=p.bounds,
             box_j_A_cm2=p.box_j_A_cm2,
             box_grid_points=p.box_grid_points,
-            compare_bench=bool(snakemake.input.truth),
         )
     except idf.IdentificationError as err:
         raise DmfcflowError(
             f"fit (config fit.*, data {snakemake.input.compensated}): {err}"
         ) from None
-    params = fit.params
+    summary, table = result.summary, result.residuals
     cv = summary["cross_validation"]
     log.info(
         "RMSE train %.2f mV, CV %.2f mV, validation %.2f mV; fit %.1f s (%.1f s with CV)",
         1e3 * summary["rmse_V"]["training"],
         1e3 * cv["rmse_V"],
         1e3 * summary["rmse_V"]["validation"],
-        t_fit,
-        t_total,
+        result.fit_seconds,
+        result.total_seconds,
     )
-    write_csv(fit.coefficients, snakemake.output.coefficients)
+    write_csv(result.coefficients, snakemake.output.coefficients)
     write_json(summary, snakemake.output.summary)
     write_csv(table, snakemake.output.residuals)
     savefig(idf.plot_parity(table), snakemake.output.parity)
-    savefig(idf.plot_runs(train, params), snakemake.output.runs)
-    val = table[table["role"] == "validation"]
+    savefig(idf.plot_runs(result.train, result.params), snakemake.output.runs)
+    val = result.validation
     if val.empty:
         raise DmfcflowError(
             f"config fit.validation_purposes = {list(p.validation_purposes)}: no such runs"
         )
-    savefig(idf.plot_validation(val, params), snakemake.output.validation)
+    savefig(idf.plot_validation(val, result.params), snakemake.output.validation)
 
 
 run(snakemake, main)

@@ -3,4 +3,63 @@
 Resistance sub-model from the high-frequency resistance, open-circuit sub-model from the
 j = 0 points (OLS), closed-circuit sub-model by nonlinear least squares on the
 degradation-compensated curves, then uncertainty, cross-validation and figures.
+
+Modules: :mod:`~.stages` (the three stages), :mod:`~.varpro` (variable projection of the
+closed-circuit stage), :mod:`~.uncertainty`, :mod:`~.validation` (predictions, CV,
+residuals), :mod:`~.box` (decision-box check), :mod:`~.bench_comparison` (model against
+the virtual bench), :mod:`~.figures`, :mod:`~.result` (result types) and
+:mod:`~.pipeline` (:func:`identify`, the whole stage).
 """
+
+from dmfcflow.identification.bench_comparison import bench_comparison, bench_grid
+from dmfcflow.identification.box import box_check
+from dmfcflow.identification.figures import plot_parity, plot_runs, plot_validation
+from dmfcflow.identification.pipeline import fit_summary, identify
+from dmfcflow.identification.result import (
+    UNITS,
+    ConvergenceError,
+    FitResult,
+    IdentificationError,
+    IdentificationResult,
+    StageResult,
+    coefficient_table,
+)
+from dmfcflow.identification.stages import fit_open_circuit, fit_resistance, fit_staged
+from dmfcflow.identification.validation import cross_validate, per_run_rmse, predict, rmse
+from dmfcflow.identification.varpro import (
+    LINEAR_NAMES,
+    NONLINEAR_BOUNDS,
+    NONLINEAR_NAMES,
+    from_k,
+    to_k,
+)
+
+__all__ = [
+    "LINEAR_NAMES",
+    "NONLINEAR_BOUNDS",
+    "NONLINEAR_NAMES",
+    "UNITS",
+    "ConvergenceError",
+    "FitResult",
+    "IdentificationError",
+    "IdentificationResult",
+    "StageResult",
+    "bench_comparison",
+    "bench_grid",
+    "box_check",
+    "coefficient_table",
+    "cross_validate",
+    "fit_open_circuit",
+    "fit_resistance",
+    "fit_staged",
+    "fit_summary",
+    "from_k",
+    "identify",
+    "per_run_rmse",
+    "plot_parity",
+    "plot_runs",
+    "plot_validation",
+    "predict",
+    "rmse",
+    "to_k",
+]
