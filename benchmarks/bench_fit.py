@@ -15,6 +15,7 @@ import time
 
 import yaml
 
+from dmfcflow import identification as idf
 from dmfcflow.data.degradation import (
     compensate,
     curve_readings,
@@ -22,7 +23,6 @@ from dmfcflow.data.degradation import (
     fit_degradation,
 )
 from dmfcflow.data.rawdata import load_raw
-from dmfcflow import identification as idf
 from dmfcflow.model.parameters import load_parameter_set
 
 

@@ -4,9 +4,9 @@ import logging
 
 import pandas as pd
 
+from dmfcflow import identification as idf
 from dmfcflow.data.degradation import COMPENSATED_COLUMNS
 from dmfcflow.data.rawdata import load_raw
-from dmfcflow import identification as idf
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
