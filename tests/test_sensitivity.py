@@ -11,7 +11,7 @@ from scipy import stats
 from dmfcflow.data.design import PAPER_DESIGN_LEVELS, DesignError, snap_runs
 from dmfcflow.model.parameters import published_parameters
 from dmfcflow.model.semi_empirical import cell_voltage
-from dmfcflow.sensitivity.core import (
+from dmfcflow.sensitivity import (
     SensitivityError,
     anova_main_effects,
     apply_missing_treatment,
@@ -438,9 +438,16 @@ def test_paper_comparison_flags_agreement(toy_study):
 
 
 def test_main_effects_figure_is_byte_identical(tmp_path, toy_study):
+    from matplotlib.figure import Figure
+
+    from dmfcflow.report.plotting import savefig
+
     a, b = tmp_path / "a.png", tmp_path / "b.png"
-    plot_main_effects(toy_study.main_effects, a)
-    plot_main_effects(toy_study.main_effects, b)
+    fig = plot_main_effects(toy_study.main_effects)
+    assert isinstance(fig, Figure)  # plot functions return the figure, the caller saves
+    assert not a.exists()
+    savefig(fig, a)
+    savefig(plot_main_effects(toy_study.main_effects), b)
     assert a.stat().st_size > 10_000
     assert a.read_bytes() == b.read_bytes()
 

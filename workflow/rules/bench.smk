@@ -1,4 +1,5 @@
-# Virtual test bench (SPEC §4): calibration of its physical parameters and regeneration
+# Virtual test bench (stands in for the paper's rig, Sec. 2.1, and its numerical model,
+# Sec. 2.4): calibration of its physical parameters and regeneration
 # of the shipped campaign. Target `snakemake bench` (not part of `all`): it regenerates
 # data/raw/ into results/bench/raw/ and checks that the bytes match the shipped files.
 

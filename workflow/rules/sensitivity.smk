@@ -1,4 +1,5 @@
-# Stage 5: main-effects sensitivity study (paper Fig. 2, SPEC 5.5).
+# Stage 5: main-effects sensitivity study (paper Sec. 2.2, Fig. 2): the design data and
+# the model sweeps, and both beside the paper's findings.
 
 COMPENSATED = "results/preprocess/polarization_compensated.csv"
 

@@ -1,14 +1,15 @@
-"""Main-effects study of the design runs (thin wrapper around dmfcflow.sensitivity.core)."""
+"""Main-effects study of the design runs (rule sensitivity_main_effects)."""
 
 import logging
 
 import pandas as pd
 
 from dmfcflow.data.design import DesignError
-from dmfcflow.sensitivity.core import SensitivityError, main_effects_study, plot_main_effects
+from dmfcflow.report.plotting import savefig
+from dmfcflow.sensitivity import SensitivityError, main_effects_study, plot_main_effects
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
-log = logging.getLogger("dmfcflow.sensitivity.core")
+log = logging.getLogger("dmfcflow.sensitivity")
 
 
 def main(snakemake):
@@ -53,7 +54,7 @@ def main(snakemake):
     write_csv(study.anova, snakemake.output.anova)
     write_csv(study.snaps, snakemake.output.snaps)
     write_csv(study.missing, snakemake.output.missing)
-    plot_main_effects(study.main_effects, snakemake.output.figure)
+    savefig(plot_main_effects(study.main_effects), snakemake.output.figure)
 
 
 run(snakemake, main)

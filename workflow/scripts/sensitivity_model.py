@@ -2,11 +2,12 @@
 
 import logging
 
+from dmfcflow import sensitivity as sens
 from dmfcflow.model.parameters import load_parameter_set
-from dmfcflow.sensitivity import core as sens
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
-log = logging.getLogger("dmfcflow.sensitivity.core")
+log = logging.getLogger("dmfcflow.sensitivity")
 
 
 def main(snakemake):
@@ -40,7 +41,7 @@ def main(snakemake):
     write_csv(sweeps, snakemake.output.sweeps)
     write_csv(derivs, snakemake.output.derivatives)
     write_csv(summary, snakemake.output.summary)
-    sens.plot_model_sweeps(sweeps, prm.centre, snakemake.output.figure)
+    savefig(sens.plot_model_sweeps(sweeps, prm.centre), snakemake.output.figure)
 
 
 run(snakemake, main)

@@ -4,10 +4,10 @@ import logging
 
 import pandas as pd
 
-from dmfcflow.sensitivity.core import paper_comparison
+from dmfcflow.sensitivity import paper_comparison
 from dmfcflow.workflow_support import run, write_csv
 
-log = logging.getLogger("dmfcflow.sensitivity.core")
+log = logging.getLogger("dmfcflow.sensitivity")
 
 
 def main(snakemake):

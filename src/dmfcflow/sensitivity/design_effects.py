@@ -1,15 +1,12 @@
-"""Main-effects sensitivity study of the operating parameters (paper Fig. 2, SPEC 5.5).
+"""Main effects of the operating parameters on the design data (paper Sec. 2.2, Fig. 2).
 
-Two views of how the output voltage depends on x = (T_K, C_M_mol_L, F_M_ccm, F_A_sccm):
-
-* **Design data** (Minitab style): the response of each design run is its compensated
-  voltage ``V_comp_V`` at reference current densities, interpolated linearly on the
-  run's own curve. For each factor, the mean response at each design level is set
-  against the grand mean (main effects), summarised by the "response table for means"
-  (delta = largest minus smallest level mean, rank 1 = largest delta), and an OLS
-  model with the four factors as categorical main effects gives a Type II ANOVA.
-* **Fitted model**: one-factor-at-a-time sweeps over the decision bounds around a
-  design centre, and local partial derivatives at the centre (scipy.differentiate).
+Minitab style: the response of each design run is its compensated voltage ``V_comp_V``
+at reference current densities, interpolated linearly on the run's own curve; its
+factor values are snapped to the design levels. For each factor, the mean response at
+each design level is set against the grand mean (main effects), summarised by the
+"response table for means" (delta = largest minus smallest level mean, rank 1 = largest
+delta), and an OLS model with the four factors as categorical main effects gives a
+Type II ANOVA.
 
 A run whose curve does not reach a reference current density has no response there.
 The ``missing`` treatment is ``"drop"`` (exclude the run at that reference j only),
@@ -31,34 +28,9 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow.data.design import FACTORS, check_levels, snap_runs
-from dmfcflow.model.parameters import ModelParameters
-from dmfcflow.model.semi_empirical import cell_voltage, voltage_grid
+from dmfcflow.sensitivity.common import SensitivityError, level_trend, trend_direction
 
 MISSING_TREATMENTS: tuple[str, ...] = ("drop", "drop_run", "error")
-
-FACTOR_UNITS: dict[str, str] = {
-    "T_K": "K",
-    "C_M_mol_L": "mol/L",
-    "F_M_ccm": "ccm",
-    "F_A_sccm": "sccm",
-}
-FACTOR_LABELS: dict[str, str] = {
-    "T_K": "T (K)",
-    "C_M_mol_L": "$C_M$ (mol/L)",
-    "F_M_ccm": "$F_M$ (ccm)",
-    "F_A_sccm": "$F_A$ (sccm)",
-}
-
-#: The paper's qualitative findings (Sec. 2.2, Fig. 2): voltage falls with C_M, rises
-#: with T, F_A and F_M; F_M has the weakest effect.
-PAPER_DIRECTIONS: dict[str, str] = {
-    "T_K": "rises",
-    "C_M_mol_L": "falls",
-    "F_M_ccm": "rises",
-    "F_A_sccm": "rises",
-}
-PAPER_WEAKEST = "F_M_ccm"
-PAPER_CITATION = "Yang et al., Sec. 2.2 and Fig. 2 (Minitab main-effects analysis)"
 
 RESPONSE_COLUMNS = (
     "run_id",
@@ -78,10 +50,6 @@ MISSING_COLUMNS = (
     "reason",
     "treatment",
 )
-
-
-class SensitivityError(ValueError):
-    """Input the sensitivity study cannot use; the message names run/column/key."""
 
 
 # --------------------------------------------------------------------------- responses
@@ -296,21 +264,6 @@ def main_effects(
     return pd.DataFrame(rows)
 
 
-def _trend(x: np.ndarray, y: np.ndarray) -> float:
-    """Least-squares slope of y on x times the span of x (V over the range); NaN if < 2."""
-    ok = np.isfinite(x) & np.isfinite(y)
-    if ok.sum() < 2:
-        return np.nan
-    slope = np.polyfit(x[ok], y[ok], 1)[0]
-    return float(slope * (x[ok].max() - x[ok].min()))
-
-
-def _direction(trend: float) -> str:
-    if not np.isfinite(trend):
-        return "undetermined"
-    return "rises" if trend > 0 else ("falls" if trend < 0 else "flat")
-
-
 def response_table(effects: pd.DataFrame) -> pd.DataFrame:
     """Minitab "response table for means": level means, delta and rank per factor.
 
@@ -337,9 +290,9 @@ def response_table(effects: pd.DataFrame) -> pd.DataFrame:
             row["level_of_min"] = float(lv[ok][np.argmin(means[ok])])
         else:
             row.update(delta_V=np.nan, level_of_max=np.nan, level_of_min=np.nan)
-        trend = _trend(lv, means)
+        trend = level_trend(lv, means)
         row["trend_V"] = trend
-        row["direction"] = _direction(trend)
+        row["direction"] = trend_direction(trend)
         row["n_missing"] = int(grp["n_missing"].sum())
         rows.append(row)
     table = pd.DataFrame(rows)
@@ -460,273 +413,3 @@ def main_effects_study(
         response_table=response_table(effects),
         anova=anova_main_effects(used),
     )
-
-
-# ----------------------------------------------------------------------- model view
-
-
-def _check_point(point: Mapping[str, float], bounds: Mapping[str, Sequence[float]]) -> None:
-    for f in FACTORS:
-        if f not in point:
-            raise SensitivityError(f"sensitivity.centre: missing factor {f!r}")
-        if f not in bounds:
-            raise SensitivityError(f"bounds: missing factor {f!r}")
-        low, high = (float(b) for b in bounds[f])
-        if not low < high:
-            raise SensitivityError(f"bounds.{f}: lower {low} must be below upper {high}")
-        if not low <= float(point[f]) <= high:
-            raise SensitivityError(
-                f"sensitivity.centre.{f} = {point[f]} lies outside bounds.{f} [{low}, {high}]"
-            )
-
-
-def one_factor_sweeps(
-    p: ModelParameters,
-    centre: Mapping[str, float],
-    bounds: Mapping[str, Sequence[float]],
-    j_A_cm2: Sequence[float],
-    n_points: int = 41,
-) -> pd.DataFrame:
-    """Model voltage when one factor sweeps its bounds and the others stay at the centre.
-
-    Returns columns ``factor, point, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2, V_V``
-    (``point`` 0..n_points-1; V_V NaN at/after the limiting current). Each sweep also
-    contains the centre value itself, so the sweep passes through the centre.
-    """
-    _check_point(centre, bounds)
-    if n_points < 3:
-        raise SensitivityError(f"sensitivity.sweep_points must be >= 3, got {n_points}")
-    j = np.asarray(j_A_cm2, dtype=float)
-    x0 = np.array([float(centre[f]) for f in FACTORS])
-    frames = []
-    for i, f in enumerate(FACTORS):
-        low, high = (float(b) for b in bounds[f])
-        values = np.unique(np.append(np.linspace(low, high, n_points), x0[i]))
-        X = np.tile(x0, (values.size, 1))
-        X[:, i] = values
-        V = voltage_grid(X, j, p)  # (n, m)
-        frame = pd.DataFrame(np.repeat(X, j.size, axis=0), columns=list(FACTORS))
-        frame.insert(0, "point", np.repeat(np.arange(values.size), j.size))
-        frame.insert(0, "factor", f)
-        frame["j_A_cm2"] = np.tile(j, values.size)
-        frame["V_V"] = V.reshape(-1)
-        frames.append(frame)
-    return pd.concat(frames, ignore_index=True)
-
-
-def local_derivatives(
-    p: ModelParameters,
-    centre: Mapping[str, float],
-    bounds: Mapping[str, Sequence[float]],
-    j_A_cm2: Sequence[float],
-    rel_step: float = 0.02,
-) -> pd.DataFrame:
-    """Partial derivatives dV/dx of the model at the centre (scipy.differentiate).
-
-    The initial finite-difference step is ``rel_step`` times the factor's bound range;
-    at a bound the difference is one-sided into the box. Columns ``j_A_cm2, factor,
-    x_centre, x_unit, V_centre_V, dV_dx, dV_dx_unit, dV_dx_error, dV_over_range_V``
-    (dV/dx times the bound range: comparable across factors), ``elasticity_V``
-    (x dV/dx = dV/d ln x) and ``success``.
-    """
-    from scipy.differentiate import derivative
-
-    _check_point(centre, bounds)
-    j = np.asarray(j_A_cm2, dtype=float)
-    x0 = np.array([float(centre[f]) for f in FACTORS])
-    rows = []
-    for i, f in enumerate(FACTORS):
-        low, high = (float(b) for b in bounds[f])
-        span = high - low
-
-        def f_elem(xi, jj, i=i):
-            X = [np.full(np.shape(xi), x0[k]) for k in range(4)]
-            X[i] = xi
-            return cell_voltage(jj, *X, p)
-
-        direction = 1 if x0[i] <= low else (-1 if x0[i] >= high else 0)
-        res = derivative(
-            f_elem,
-            np.full(j.shape, x0[i]),
-            args=(j,),
-            initial_step=rel_step * span,
-            step_direction=direction,
-            tolerances={"atol": 1e-12, "rtol": 1e-6},
-        )
-        V0 = f_elem(np.full(j.shape, x0[i]), j)
-        for m, jj in enumerate(j):
-            d = float(res.df[m])
-            rows.append(
-                {
-                    "j_A_cm2": float(jj),
-                    "factor": f,
-                    "x_centre": float(x0[i]),
-                    "x_unit": FACTOR_UNITS[f],
-                    "V_centre_V": float(V0[m]),
-                    "dV_dx": d,
-                    "dV_dx_unit": f"V/{FACTOR_UNITS[f]}",
-                    "dV_dx_error": float(res.error[m]),
-                    "dV_over_range_V": d * span,
-                    "elasticity_V": d * x0[i],
-                    "success": bool(res.success[m]),
-                }
-            )
-    return pd.DataFrame(rows)
-
-
-def sweep_summary(sweeps: pd.DataFrame) -> pd.DataFrame:
-    """Per (j, factor): the sweep's voltage range (delta), trend, direction and rank.
-
-    Same definitions as ``response_table`` (delta = max - min over the sweep; trend =
-    least-squares slope times the swept span; rank 1 = largest delta per j).
-    """
-    rows = []
-    for (jj, f), grp in sweeps.groupby(["j_A_cm2", "factor"], sort=False):
-        x = grp[f].to_numpy(dtype=float)
-        v = grp["V_V"].to_numpy(dtype=float)
-        ok = np.isfinite(v)
-        trend = _trend(x, v)
-        rows.append(
-            {
-                "j_A_cm2": float(jj),
-                "factor": f,
-                "V_sweep_min_V": float(v[ok].min()) if ok.any() else np.nan,
-                "V_sweep_max_V": float(v[ok].max()) if ok.any() else np.nan,
-                "delta_V": float(v[ok].max() - v[ok].min()) if ok.any() else np.nan,
-                "trend_V": trend,
-                "direction": _direction(trend),
-                "n_undefined": int((~ok).sum()),
-            }
-        )
-    out = pd.DataFrame(rows)
-    out["rank"] = out.groupby("j_A_cm2")["delta_V"].rank(ascending=False, method="min")
-    out["rank"] = out["rank"].astype("Int64")
-    order = {f: i for i, f in enumerate(FACTORS)}
-    out = out.sort_values(
-        ["j_A_cm2", "factor"], key=lambda s: s.map(order) if s.name == "factor" else s
-    )
-    return out.reset_index(drop=True)
-
-
-def paper_comparison(
-    design_table: pd.DataFrame | None = None, model_summary: pd.DataFrame | None = None
-) -> pd.DataFrame:
-    """Set the paper's qualitative findings next to the observed ones.
-
-    ``design_table``: ``response_table`` output (source ``design_data``);
-    ``model_summary``: ``sweep_summary`` output (source ``model_sweep``). Columns
-    ``source, j_A_cm2, factor, paper_direction, observed_direction, direction_agrees,
-    paper_weakest, observed_rank, observed_weakest, weakest_agrees, delta_V, trend_V``.
-    """
-    frames = []
-    for source, table, jcol in (
-        ("design_data", design_table, "j_ref_A_cm2"),
-        ("model_sweep", model_summary, "j_A_cm2"),
-    ):
-        if table is None or table.empty:
-            continue
-        for jj, grp in table.groupby(jcol, sort=True):
-            max_rank = grp["rank"].max()
-            for _, r in grp.iterrows():
-                f = r["factor"]
-                weakest = bool(pd.notna(r["rank"]) and r["rank"] == max_rank)
-                frames.append(
-                    {
-                        "source": source,
-                        "j_A_cm2": float(jj),
-                        "factor": f,
-                        "paper_direction": PAPER_DIRECTIONS[f],
-                        "observed_direction": r["direction"],
-                        "direction_agrees": r["direction"] == PAPER_DIRECTIONS[f],
-                        "paper_weakest": f == PAPER_WEAKEST,
-                        "observed_rank": r["rank"],
-                        "observed_weakest": weakest,
-                        "weakest_agrees": weakest == (f == PAPER_WEAKEST),
-                        "delta_V": r["delta_V"],
-                        "trend_V": r["trend_V"],
-                    }
-                )
-    return pd.DataFrame(frames)
-
-
-# -------------------------------------------------------------------------- figures
-
-
-def plot_main_effects(effects: pd.DataFrame, path) -> None:
-    """Minitab main-effects plot: rows = reference j, columns = factors.
-
-    Level means joined by a line (hollow markers where runs were left out, with the
-    count), the least-squares means as small crosses, the grand mean dashed.
-    """
-    from dmfcflow.report.plotting import COLORS, plt, savefig
-
-    j_refs = sorted(effects["j_ref_A_cm2"].unique())
-    fig, axes = plt.subplots(
-        len(j_refs),
-        len(FACTORS),
-        figsize=(2.3 * len(FACTORS), 2.0 * len(j_refs) + 0.4),
-        sharey="row",
-        squeeze=False,
-    )
-    for r, jr in enumerate(j_refs):
-        data = effects[effects["j_ref_A_cm2"] == jr]
-        for c, f in enumerate(FACTORS):
-            ax = axes[r, c]
-            d = data[data["factor"] == f].sort_values("level")
-            x = np.arange(len(d))
-            ax.plot(x, d["V_mean_V"], color=COLORS[0], marker="o", label="level mean")
-            partial = (d["n_missing"] > 0).to_numpy()
-            if partial.any():
-                ax.plot(
-                    x[partial],
-                    d["V_mean_V"].to_numpy()[partial],
-                    "o",
-                    mfc="white",
-                    color=COLORS[1],
-                    label="runs left out",
-                )
-                for xi, (_, row) in zip(x[partial], d[partial].iterrows(), strict=True):
-                    ax.annotate(
-                        f"n={row['count']}",
-                        (xi, row["V_mean_V"]),
-                        fontsize=7,
-                        xytext=(3, 3),
-                        textcoords="offset points",
-                    )
-            ax.plot(x, d["V_lsmean_V"], "x", color=COLORS[2], ms=4, label="LS mean")
-            ax.axhline(
-                float(d["V_grand_mean_V"].iloc[0]), color="0.3", ls="--", lw=1, label="grand mean"
-            )
-            ax.set_xticks(x, [f"{v:g}" for v in d["level"]], fontsize=7)
-            if r == len(j_refs) - 1:
-                ax.set_xlabel(FACTOR_LABELS[f])
-            if c == 0:
-                ax.set_ylabel(f"mean V (V)\nj = {jr:g} A/cm$^2$")
-    handles, labels = [], []
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, loc="upper center", ncol=len(labels), bbox_to_anchor=(0.5, 1.0))
-    fig.suptitle("Main effects for means of the compensated voltage", y=1.04)
-    fig.tight_layout()
-    savefig(fig, path)
-
-
-def plot_model_sweeps(sweeps: pd.DataFrame, centre: Mapping[str, float], path) -> None:
-    """One panel per factor: model voltage along the one-factor sweep, one line per j."""
-    from dmfcflow.report.plotting import plt, savefig
-
-    fig, axes = plt.subplots(1, len(FACTORS), figsize=(2.4 * len(FACTORS), 2.6), sharey=True)
-    for ax, f in zip(axes, FACTORS, strict=True):
-        d = sweeps[sweeps["factor"] == f]
-        for jj, g in d.groupby("j_A_cm2", sort=True):
-            ax.plot(g[f], g["V_V"], label=f"{jj:g} A/cm$^2$")
-        ax.axvline(float(centre[f]), color="0.4", ls=":", lw=1)
-        ax.set_xlabel(FACTOR_LABELS[f])
-    axes[0].set_ylabel("model V (V)")
-    axes[0].legend(fontsize=7)
-    fig.suptitle("One-factor-at-a-time sweeps of the model around the design centre")
-    fig.tight_layout()
-    savefig(fig, path)

@@ -1,0 +1,40 @@
+"""Definitions shared by the two sensitivity views: the error, factor units and plot
+labels, and the trend/direction of a voltage along a factor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+FACTOR_UNITS: dict[str, str] = {
+    "T_K": "K",
+    "C_M_mol_L": "mol/L",
+    "F_M_ccm": "ccm",
+    "F_A_sccm": "sccm",
+}
+FACTOR_LABELS: dict[str, str] = {
+    "T_K": "T (K)",
+    "C_M_mol_L": "$C_M$ (mol/L)",
+    "F_M_ccm": "$F_M$ (ccm)",
+    "F_A_sccm": "$F_A$ (sccm)",
+}
+
+
+class SensitivityError(ValueError):
+    """Input the sensitivity study cannot use; the message names run/column/key."""
+
+
+def level_trend(x: np.ndarray, y: np.ndarray) -> float:
+    """Least-squares slope of y on x times the span of x (V over the range); NaN if < 2."""
+    ok = np.isfinite(x) & np.isfinite(y)
+    if ok.sum() < 2:
+        return np.nan
+    slope = np.polyfit(x[ok], y[ok], 1)[0]
+    return float(slope * (x[ok].max() - x[ok].min()))
+
+
+def trend_direction(trend: float) -> str:
+    """``rises``/``falls``/``flat`` by the sign of ``trend`` (``undetermined`` if NaN)."""
+    if not np.isfinite(trend):
+        return "undetermined"
+    return "rises" if trend > 0 else ("falls" if trend < 0 else "flat")
