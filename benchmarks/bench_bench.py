@@ -52,10 +52,10 @@ def main() -> None:
 
     out = {
         "polarization_curve_41_points": _time(
-            lambda: polarization_curve(323.0, 1.0, 4.5, 108.7, j, p), args.repeats
+            lambda: polarization_curve(j, 323.0, 1.0, 4.5, 108.7, p), args.repeats
         ),
         "simulate_one_point": _time(
-            lambda: simulate(323.0, 1.0, 4.5, 108.7, 0.04, p), args.repeats
+            lambda: simulate(0.04, 323.0, 1.0, 4.5, 108.7, p), args.repeats
         ),
         "step_response_901_samples": _time(
             lambda: step_response(before, after, 0.06, t_s, 10.0, p), max(3, args.repeats // 4)

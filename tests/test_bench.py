@@ -25,7 +25,7 @@ CENTRE = (323.0, 1.0, 4.5, 108.7)
 
 @pytest.fixture(scope="module")
 def design_curves():
-    return solve(X[:, 0, None], X[:, 1, None], X[:, 2, None], X[:, 3, None], J, P)
+    return solve(J, X[:, 0, None], X[:, 1, None], X[:, 2, None], X[:, 3, None], P)
 
 
 def test_methanol_mass_balance_closes(design_curves):
@@ -44,7 +44,7 @@ def test_methanol_mass_balance_closes(design_curves):
 
 
 def test_segment_currents_average_to_j_and_plates_are_equipotential():
-    st = simulate(323.0, 0.5, 4.0, 93.6, 0.05)
+    st = simulate(0.05, 323.0, 0.5, 4.0, 93.6)
     assert st.j_local_A_cm2.shape == (P.n_segments,)
     assert abs(st.j_local_A_cm2.mean() - 0.05) < 1e-12
     # local currents fall along the channel as methanol is used up
@@ -69,7 +69,7 @@ def test_ocv_between_0p5_and_0p8_over_the_design(design_curves):
     ocv = design_curves.V_V[:, 0]
     assert np.all(ocv > 0.5) and np.all(ocv < 0.8), ocv
     # mixed potential: more methanol, more crossover, lower OCV (paper's k2 < 0)
-    s = solve(323.0, np.array([0.25, 0.5, 1.0, 1.5, 2.0]), 4.5, 108.7, 0.0, P)
+    s = solve(0.0, 323.0, np.array([0.25, 0.5, 1.0, 1.5, 2.0]), 4.5, 108.7, P)
     assert np.all(np.diff(s.V_V) < -0.01)
 
 
@@ -79,12 +79,12 @@ def test_crossover_falls_as_current_rises(design_curves):
         finite = row[np.isfinite(row)]
         assert np.all(np.diff(finite) < 0)
     # magnitude: 6F N_cross at OCV, 1 M, 323 K is a few tens of mA/cm2
-    j_x = 6 * 96485.33212 * simulate(*CENTRE, 0.0).N_cross_mol_s_cm2
+    j_x = 6 * 96485.33212 * simulate(0.0, *CENTRE).N_cross_mol_s_cm2
     assert 0.02 < j_x < 0.2
 
 
 def test_most_design_runs_reach_0p06():
-    s = solve(X[:, 0], X[:, 1], X[:, 2], X[:, 3], 0.06, P)
+    s = solve(0.06, X[:, 0], X[:, 1], X[:, 2], X[:, 3], P)
     reach = np.isfinite(s.V_V) & (s.V_V > 0.03)
     assert reach.sum() >= 38
     # the ones that do not are low-concentration, low-temperature runs
@@ -92,29 +92,29 @@ def test_most_design_runs_reach_0p06():
 
 
 def test_limiting_current_is_explicit():
-    st = simulate(313.0, 0.25, 3.5, 108.7, 0.02)
+    st = simulate(0.02, 313.0, 0.25, 3.5, 108.7)
     j_lim = st.j_lim_A_cm2
     assert 0.03 < j_lim < 0.1
-    beyond = simulate(313.0, 0.25, 3.5, 108.7, j_lim * 1.01)
+    beyond = simulate(j_lim * 1.01, 313.0, 0.25, 3.5, 108.7)
     assert beyond.limited and np.isnan(beyond.V_V) and np.all(np.isnan(beyond.j_local_A_cm2))
-    at = simulate(313.0, 0.25, 3.5, 108.7, j_lim)
+    at = simulate(j_lim, 313.0, 0.25, 3.5, 108.7)
     assert at.limited and np.isnan(at.V_V)
-    below = simulate(313.0, 0.25, 3.5, 108.7, j_lim * 0.97)
+    below = simulate(j_lim * 0.97, 313.0, 0.25, 3.5, 108.7)
     assert not below.limited and np.isfinite(below.V_V)
     # the voltage plunges toward the limit instead of being clipped
-    assert below.V_V < simulate(313.0, 0.25, 3.5, 108.7, j_lim * 0.8).V_V - 0.05
-    df = polarization_curve(313.0, 0.25, 3.5, 108.7, [0.0, 0.02, j_lim * 1.5])
+    assert below.V_V < simulate(j_lim * 0.8, 313.0, 0.25, 3.5, 108.7).V_V - 0.05
+    df = polarization_curve([0.0, 0.02, j_lim * 1.5], 313.0, 0.25, 3.5, 108.7)
     assert np.isnan(df["V_V"].iloc[2]) and np.isfinite(df["V_V"].iloc[:2]).all()
 
 
 @pytest.mark.parametrize(
     "args",
     [
-        (323.0, 1.0, 4.5, 108.7, -0.01),
-        (323.0, 1.0, 4.5, 108.7, float("nan")),
-        (323.0, 0.0, 4.5, 108.7, 0.01),
-        (323.0, 1.0, -1.0, 108.7, 0.01),
-        (1000.0, 1.0, 4.5, 108.7, 0.01),
+        (-0.01, 323.0, 1.0, 4.5, 108.7),
+        (float("nan"), 323.0, 1.0, 4.5, 108.7),
+        (0.01, 323.0, 0.0, 4.5, 108.7),
+        (0.01, 323.0, 1.0, -1.0, 108.7),
+        (0.01, 1000.0, 1.0, 4.5, 108.7),
     ],
 )
 def test_bad_inputs_are_rejected(args):
@@ -123,10 +123,10 @@ def test_bad_inputs_are_rejected(args):
 
 
 def test_polarization_curve_matches_simulate():
-    df = polarization_curve(*CENTRE, J)
+    df = polarization_curve(J, *CENTRE)
     assert tuple(df.columns) == POLARIZATION_COLUMNS
     assert isinstance(df, pd.DataFrame) and len(df) == J.size
-    st = simulate(*CENTRE, J[12])
+    st = simulate(J[12], *CENTRE)
     assert df["V_V"].iloc[12] == pytest.approx(st.V_V, abs=1e-12)
     assert df["co2_ppm"].iloc[12] == pytest.approx(st.co2_ppm, rel=1e-12)
     assert df["c_interface_mean_mol_L"].iloc[12] == pytest.approx(st.c_interface_mol_L.mean())
@@ -136,14 +136,14 @@ def test_polarization_curve_matches_simulate():
 
 
 def test_degradation_lowers_voltage_at_the_stated_rate():
-    fresh = simulate(*CENTRE, 0.04).V_V
-    aged = simulate(*CENTRE, 0.04, degradation_h=100.0).V_V
+    fresh = simulate(0.04, *CENTRE).V_V
+    aged = simulate(0.04, *CENTRE, degradation_h=100.0).V_V
     assert fresh - aged == pytest.approx(100.0 * P.degradation_rate_V_h, rel=1e-9)
 
 
 def test_cathode_co2_follows_crossover_and_air_flow():
-    a = simulate(323.0, 1.0, 4.5, 81.2, 0.02)
-    b = simulate(323.0, 1.0, 4.5, 140.8, 0.02)
+    a = simulate(0.02, 323.0, 1.0, 4.5, 81.2)
+    b = simulate(0.02, 323.0, 1.0, 4.5, 140.8)
     # same crossover order of magnitude, diluted by more air
     assert b.co2_ppm < a.co2_ppm
     n_air = 81.2 / 60.0 / 22413.97
@@ -156,7 +156,7 @@ def test_qualitative_sensitivity_at_the_centre_point():
     j = np.array([0.02, 0.04, 0.06])
 
     def V(T=323.0, C=1.0, FM=4.5, FA=108.7):
-        return solve(T, C, FM, FA, j, P).V_V
+        return solve(j, T, C, FM, FA, P).V_V
 
     dT = V(T=343.0) - V(T=298.0)
     dFA = V(FA=140.8) - V(FA=81.2)
@@ -171,9 +171,9 @@ def test_qualitative_sensitivity_at_the_centre_point():
 
 
 def test_vectorised_solve_equals_scalar_simulate():
-    s = solve(X[:5, 0], X[:5, 1], X[:5, 2], X[:5, 3], 0.03, P)
+    s = solve(0.03, X[:5, 0], X[:5, 1], X[:5, 2], X[:5, 3], P)
     for i in range(5):
-        assert s.V_V[i] == pytest.approx(simulate(*X[i], 0.03).V_V, abs=1e-10)
+        assert s.V_V[i] == pytest.approx(simulate(0.03, *X[i]).V_V, abs=1e-10)
 
 
 def test_step_response_settles_to_the_steady_state():
@@ -181,8 +181,8 @@ def test_step_response_settles_to_the_steady_state():
     after = {**before, "F_M_ccm": 5.5, "F_A_sccm": 140.8}
     t = np.arange(0, 60.01, 0.1)
     df = step_response(before, after, 0.06, t, 10.0, P)
-    V_before = simulate(*before.values(), 0.06).V_V
-    V_after = simulate(*after.values(), 0.06).V_V
+    V_before = simulate(0.06, *before.values()).V_V
+    V_after = simulate(0.06, *after.values()).V_V
     assert abs(V_after - V_before) > 0.003
     assert np.allclose(df["V_V"][t < 10.0], V_before, atol=1e-12)
     assert df["V_V"].iloc[-1] == pytest.approx(V_after, abs=1e-6)
@@ -202,6 +202,6 @@ def test_concentration_step_has_a_transport_delay():
     delay = dyn.feed_volume_cm3 / (4.5 / 60.0)
     t = np.arange(0.0, 400.0, 0.5)
     df = step_response(before, after, 0.04, t, 10.0, P, dyn)
-    V0 = simulate(*before.values(), 0.04).V_V
+    V0 = simulate(0.04, *before.values()).V_V
     assert np.allclose(df["V_V"][t <= 10.0 + delay], V0, atol=1e-12)
-    assert df["V_V"].iloc[-1] == pytest.approx(simulate(*after.values(), 0.04).V_V, abs=1e-5)
+    assert df["V_V"].iloc[-1] == pytest.approx(simulate(0.04, *after.values()).V_V, abs=1e-5)

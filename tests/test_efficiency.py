@@ -86,7 +86,7 @@ def test_crossover_from_co2_consistent_with_bench():
     bench = pytest.importorskip("dmfcflow.bench")
     p = bench.BenchParameters()
     for x, j in (((323.0, 0.5, 5.0, 81.2), 0.06), ((343.0, 1.0, 4.0, 140.8), 0.02)):
-        s = bench.simulate(*x, j, params=p)
+        s = bench.simulate(j, *x, params=p)
         N = crossover_from_co2_mol_s_cm2(s.co2_ppm, x[3], p.active_area_cm2, j)
         assert N == pytest.approx(s.N_cross_mol_s_cm2, rel=1e-6)
 

@@ -59,7 +59,7 @@ def _adaptive(bounds, ops, algorithm="GA"):
     }
 
 
-def toy_simulate(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2, n=10):
+def toy_simulate(j_A_cm2, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, n=10):
     """Linear depletion along the channel, interface = channel - j/k (known statistics)."""
     x = (np.arange(n) + 0.5) / n
     depletion = 0.5 * j_A_cm2 / F_M_ccm * 100  # fraction used over the channel

@@ -376,7 +376,7 @@ def test_bench_plant_adapter_matches_the_bench():
     x = np.array([323.0, 0.5, 5.0, 140.8])
     j = np.array([0.02, 0.04, 0.06])
     V, limited = bench_plant(0.0, params)(x, j)
-    curve = bench.polarization_curve(*x, j, params=params)
+    curve = bench.polarization_curve(j, *x, params=params)
     assert V.shape == (3,) and limited.dtype == bool
     assert np.allclose(V, curve["V_V"].to_numpy(), equal_nan=True)
     assert np.all(np.isnan(V) == limited)

@@ -16,135 +16,72 @@ import pandas as pd
 from scipy.optimize import minimize
 
 from dmfcflow.model.parameters import K_NAMES, ModelParameters
-from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS, cell_voltage, voltage_grid
+from dmfcflow.model.quantities import OPERATING_POINT, label
+from dmfcflow.model.semi_empirical import cell_voltage, voltage_grid
+from dmfcflow.paper import (
+    adaptive_sections,
+    operating_point,
+    paper,
+    regular_end_voltages,
+    unoptimised_voltages,
+)
 from dmfcflow.report.plotting import plt
 
-PAPER = "Yang et al., Energy Convers. Manag."
+PAPER = paper()["short_citation"]
 
-# Voltages the paper states at given operating points. ``reported_V_V`` is a stated
-# value; ``reported_min_V``/``reported_max_V`` bound a value the text only brackets
-# (a section of an adaptive curve held within the band). Deviations of the regular
-# optimum are converted with V = V_set (1 + deviation); the +40.93 % end is taken at
-# j_min and the -41.8 % end at j_max, as the curve falls with j.
-PAPER_POINTS: list[dict] = [
-    # Table 2 / Sec. 3.1: unoptimised cases
-    dict(
-        point="case_1_j_min",
-        source="Sec. 3.1, Table 2 case 1",
-        T_K=323.0,
-        C_M_mol_L=0.25,
-        F_M_ccm=4.0,
-        F_A_sccm=81.2,
-        j_A_cm2=0.02,
-        reported_V_V=0.3556,
-    ),
-    dict(
-        point="case_1_j_max",
-        source="Sec. 3.1, Table 2 case 1",
-        T_K=323.0,
-        C_M_mol_L=0.25,
-        F_M_ccm=4.0,
-        F_A_sccm=81.2,
-        j_A_cm2=0.06,
-        reported_V_V=0.0768,
-    ),
-    dict(
-        point="case_2_j_min",
-        source="Sec. 3.1, Table 2 case 2",
-        T_K=323.0,
-        C_M_mol_L=0.50,
-        F_M_ccm=5.0,
-        F_A_sccm=140.8,
-        j_A_cm2=0.02,
-        reported_V_V=0.4638,
-    ),
-    dict(
-        point="case_2_j_max",
-        source="Sec. 3.1, Table 2 case 2",
-        T_K=323.0,
-        C_M_mol_L=0.50,
-        F_M_ccm=5.0,
-        F_A_sccm=140.8,
-        j_A_cm2=0.06,
-        reported_V_V=0.2092,
-    ),
-    # Sec. 3.2: regular optimum, deviation -41.8 % ... +40.93 % of V_set = 0.3 V
-    dict(
-        point="regular_j_min",
-        source="Sec. 3.2, regular optimum (+40.93 %)",
-        T_K=322.8,
-        C_M_mol_L=0.6,
-        F_M_ccm=5.5,
-        F_A_sccm=140.8,
-        j_A_cm2=0.02,
-        reported_V_V=0.3 * (1 + 0.4093),
-    ),
-    dict(
-        point="regular_j_max",
-        source="Sec. 3.2, regular optimum (-41.8 %)",
-        T_K=322.8,
-        C_M_mol_L=0.6,
-        F_M_ccm=5.5,
-        F_A_sccm=140.8,
-        j_A_cm2=0.06,
-        reported_V_V=0.3 * (1 - 0.418),
-    ),
-]
+
+def _paper_points() -> list[dict]:
+    """Voltages the paper states at given operating points (``reported_V_V``).
+
+    Table 2 / Sec. 3.1 (the unoptimised cases) and the ends of the Sec. 3.2 regular
+    optimum, whose deviations are converted with V = V_set (1 + deviation); the
+    +40.93 % end is taken at j_min and the -41.8 % end at j_max, as the curve falls
+    with j. All numbers from :mod:`dmfcflow.paper`.
+    """
+    rows = []
+    for r in unoptimised_voltages():
+        rows.append(
+            dict(
+                point=f"case_{r['case']}_{r['end']}",
+                source=r["where"],
+                **{c: r[c] for c in OPERATING_POINT},
+                j_A_cm2=r["j_A_cm2"],
+                reported_V_V=r["V_V"],
+            )
+        )
+    for r in regular_end_voltages():
+        rows.append(
+            dict(
+                point=r["point"],
+                source=r["where"],
+                **{c: r[c] for c in OPERATING_POINT},
+                j_A_cm2=r["j_A_cm2"],
+                reported_V_V=r["V_V"],
+            )
+        )
+    return rows
+
+
+#: Voltages the paper states at given operating points (see :func:`_paper_points`).
+PAPER_POINTS: list[dict] = _paper_points()
 
 
 def _band_points() -> list[dict]:
-    """Ends of the adaptive sections the paper prints, each held within its band."""
-    sections = [
-        # Sec. 3.2, adaptive GA, +-20 %, switch near 0.04 A/cm2
-        (
-            "adaptive_GA_left",
-            "Sec. 3.2, adaptive GA left curve",
-            (325.3, 1.2, 5.4, 140.6),
-            (0.02, 0.04),
-            20.0,
-        ),
-        (
-            "adaptive_GA_right",
-            "Sec. 3.2, adaptive GA right curve",
-            (342.3, 0.3, 5.5, 140.7),
-            (0.04, 0.06),
-            20.0,
-        ),
-        # Sec. 3.4, +-15 % scenario, two adjustments
-        (
-            "tight_left",
-            "Sec. 3.4, +-15 % left section",
-            (314.7, 1.1, 5.5, 136.3),
-            (0.02, 0.035),
-            15.0,
-        ),
-        (
-            "tight_middle",
-            "Sec. 3.4, +-15 % middle section",
-            (339.9, 0.3, 5.5, 126.8),
-            (0.035, 0.052),
-            15.0,
-        ),
-        (
-            "tight_right",
-            "Sec. 3.4, +-15 % right section",
-            (342.8, 0.3, 5.5, 140.6),
-            (0.05, 0.06),
-            15.0,
-        ),
-    ]
+    """Ends of the adaptive sections the paper prints (Sec. 3.2 and 3.4), each held
+    within its band: ``reported_min_V``/``reported_max_V`` bracket the voltage."""
     rows = []
-    for name, source, x, (j0, j1), band in sections:
-        for end, j in (("start", j0), ("end", j1)):
+    for s in adaptive_sections():
+        band = s["band_pct"]
+        for end, j in (("start", s["j_start_A_cm2"]), ("end", s["j_end_A_cm2"])):
             rows.append(
                 dict(
-                    point=f"{name}_{end}",
-                    source=source,
-                    **dict(zip(OPERATING_POINT_COLUMNS, x)),
+                    point=f"{s['name']}_{end}",
+                    source=s["where"],
+                    **dict(zip(OPERATING_POINT, operating_point(s))),
                     j_A_cm2=j,
                     reported_V_V=np.nan,
-                    reported_min_V=0.3 * (1 - band / 100),
-                    reported_max_V=0.3 * (1 + band / 100),
+                    reported_min_V=s["V_set_V"] * (1 - band / 100),
+                    reported_max_V=s["V_set_V"] * (1 + band / 100),
                 )
             )
     return rows
@@ -156,7 +93,7 @@ def paper_points_table(p: ModelParameters) -> pd.DataFrame:
     for col in ("reported_min_V", "reported_max_V"):
         table[col] = table[col].fillna(table["reported_V_V"])
     table["predicted_V_V"] = cell_voltage(
-        table["j_A_cm2"].to_numpy(), *(table[c].to_numpy() for c in OPERATING_POINT_COLUMNS), p
+        table["j_A_cm2"].to_numpy(), *(table[c].to_numpy() for c in OPERATING_POINT), p
     )
     table["residual_V"] = table["predicted_V_V"] - table["reported_V_V"]
     pred = table["predicted_V_V"]
@@ -166,7 +103,7 @@ def paper_points_table(p: ModelParameters) -> pd.DataFrame:
     cols = [
         "point",
         "source",
-        *OPERATING_POINT_COLUMNS,
+        *OPERATING_POINT,
         "j_A_cm2",
         "reported_V_V",
         "reported_min_V",
@@ -179,14 +116,14 @@ def paper_points_table(p: ModelParameters) -> pd.DataFrame:
 
 
 def _box_grid(bounds: dict, n: int) -> np.ndarray:
-    axes = [np.linspace(*bounds[c], n) for c in OPERATING_POINT_COLUMNS]
+    axes = [np.linspace(*bounds[c], n) for c in OPERATING_POINT]
     return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 4)
 
 
 def _polish(fun, x0, bounds):
     """Bounded local polishing in unit-box coordinates; keeps x0 if it is better."""
-    lo = np.array([bounds[c][0] for c in OPERATING_POINT_COLUMNS])
-    hi = np.array([bounds[c][1] for c in OPERATING_POINT_COLUMNS])
+    lo = np.array([bounds[c][0] for c in OPERATING_POINT])
+    hi = np.array([bounds[c][1] for c in OPERATING_POINT])
 
     def scaled(u):
         value = fun(lo + u * (hi - lo))
@@ -220,7 +157,7 @@ def voltage_range(p: ModelParameters, bounds: dict, j_A_cm2, grid_points: int = 
 
             x, value = _polish(f, X[i], bounds)
             row[f"V_{kind}_V"] = sign * value
-            row[f"x_{kind}"] = dict(zip(OPERATING_POINT_COLUMNS, map(float, x)))
+            row[f"x_{kind}"] = dict(zip(OPERATING_POINT, map(float, x)))
         out.append(row)
     return out
 
@@ -263,7 +200,7 @@ def band_reachability(
         "single_point_best_max_deviation_pct": float(worst[best])
         if np.isfinite(worst[best])
         else None,
-        "single_point_best_x": dict(zip(OPERATING_POINT_COLUMNS, map(float, X[best]))),
+        "single_point_best_x": dict(zip(OPERATING_POINT, map(float, X[best]))),
         "single_point_reachable": bool(worst[best] <= band_pct),
     }
 
@@ -278,7 +215,7 @@ def rounding_sensitivity(p: ModelParameters, points: pd.DataFrame) -> pd.DataFra
     """Change of the prediction at each paper point when one printed coefficient moves
     by +half a unit of its last printed digit (one row per coefficient and point)."""
     rows = []
-    cols = [points[c].to_numpy() for c in OPERATING_POINT_COLUMNS]
+    cols = [points[c].to_numpy() for c in OPERATING_POINT]
     j = points["j_A_cm2"].to_numpy()
     base = cell_voltage(j, *cols, p)
     for name in K_NAMES:
@@ -335,7 +272,7 @@ def rounding_consistent_fit(p: ModelParameters, points: pd.DataFrame) -> dict:
     from scipy.optimize import least_squares
 
     stated = points[points["reported_V_V"].notna()]
-    cols = [stated[c].to_numpy() for c in OPERATING_POINT_COLUMNS]
+    cols = [stated[c].to_numpy() for c in OPERATING_POINT]
     j = stated["j_A_cm2"].to_numpy()
     y = stated["reported_V_V"].to_numpy()
     names = [n for n in K_NAMES if n in p.printed]
@@ -402,7 +339,7 @@ def plot_audit(points, ranges, reach, summary):
     lo = reach["V_set_V"] * (1 - reach["band_pct"] / 100)
     hi = reach["V_set_V"] * (1 + reach["band_pct"] / 100)
     ax.axhspan(lo, hi, color="C2", alpha=0.25, label=f"V_set ± {reach['band_pct']:g} %")
-    ax.set(xlabel="j (A/cm²)", ylabel="V (V)", title="Reachable voltage, printed set")
+    ax.set(xlabel=label("j_A_cm2"), ylabel=label("V_V"), title="Reachable voltage, printed set")
     ax.legend(loc="lower left")
     ax = axes[2]
     top = summary[summary.half_unit.notna()].head(12)

@@ -6,7 +6,7 @@ module checks relations between values and names the offending key.
 
 from __future__ import annotations
 
-FACTORS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+from dmfcflow.model.quantities import OPERATING_POINT as FACTORS
 
 
 class ConfigError(ValueError):

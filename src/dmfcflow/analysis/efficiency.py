@@ -25,8 +25,8 @@ from dmfcflow.model.constants import (
     voltage_equivalent_V,
 )
 from dmfcflow.model.crossover import flux_from_co2
+from dmfcflow.model.quantities import OPERATING_POINT, label
 
-OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 CURVE_COLUMNS = ("strategy", "algorithm", "j_A_cm2", "V_V", "T_K", "C_M_mol_L")
 
 
@@ -297,7 +297,9 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str =
         ax.plot(
             group["j_A_cm2"], 100 * group["eta"], label=_curve_label(strategy, algorithm), **style
         )
-    ax.set(xlabel="j (A/cm²)", ylabel="η (%)", title=title or "Energy conversion efficiency")
+    ax.set(
+        xlabel=label("j_A_cm2"), ylabel=r"$\eta$ (%)", title=title or "Energy conversion efficiency"
+    )
     ax.legend(fontsize=7)
     labels = [_curve_label(r["strategy"], r["algorithm"]) for r in summary]
     means = [100 * r["mean_eta"] if r["mean_eta"] is not None else np.nan for r in summary]
@@ -320,10 +322,12 @@ def plot_validation(points: pd.DataFrame, path) -> None:
         ax.plot(g["j_A_cm2"], 100 * g["eta_model"], "-", color=color, label=f"{run_id} model")
         bx.plot(g["j_A_cm2"], 1e9 * g["N_cross_meas_mol_s_cm2"], "o", color=color, ms=3)
         bx.plot(g["j_A_cm2"], 1e9 * g["N_cross_model_mol_s_cm2"], "-", color=color)
-    ax.set(xlabel="j (A/cm²)", ylabel="η (%)", title="Efficiency: measured (dots) vs model")
+    ax.set(
+        xlabel=label("j_A_cm2"), ylabel=r"$\eta$ (%)", title="Efficiency: measured (dots) vs model"
+    )
     ax.legend(fontsize=7, ncols=2)
     bx.set(
-        xlabel="j (A/cm²)",
+        xlabel=label("j_A_cm2"),
         ylabel="N_cross (nmol s⁻¹ cm⁻²)",
         title="Crossover: cathode CO₂ (dots) vs sub-model",
     )

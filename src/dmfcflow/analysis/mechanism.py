@@ -184,7 +184,7 @@ def interface_statistics(c_interface_mol_L) -> dict[str, float]:
 def evaluate_points(points: pd.DataFrame, simulate, **simulate_kwargs):
     """Run ``simulate`` (the bench's steady state) at every point.
 
-    ``simulate(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2, **simulate_kwargs)`` returns an
+    ``simulate(j_A_cm2, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, **simulate_kwargs)`` returns an
     object with ``V_V``, ``limited``, ``N_cross_mol_s_cm2``, ``co2_ppm``, ``x``,
     ``j_local_A_cm2``, ``c_channel_mol_L`` and ``c_interface_mol_L`` (interface #2).
     Returns ``(table, profiles)``: one row per point with the interface statistics, and
@@ -192,7 +192,7 @@ def evaluate_points(points: pd.DataFrame, simulate, **simulate_kwargs):
     """
     table, profiles = [], []
     for rec in points.to_dict("records"):
-        state = simulate(*(rec[c] for c in OPERATING_POINT), rec["j_A_cm2"], **simulate_kwargs)
+        state = simulate(rec["j_A_cm2"], *(rec[c] for c in OPERATING_POINT), **simulate_kwargs)
         c_int = np.asarray(state.c_interface_mol_L, dtype=float)
         c_ch = np.asarray(state.c_channel_mol_L, dtype=float)
         j_loc = np.asarray(state.j_local_A_cm2, dtype=float)

@@ -34,6 +34,8 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from dmfcflow.model.quantities import label
+
 
 class StepResponseError(ValueError):
     """Step data the response analysis cannot use; the message names file/step/column."""
@@ -307,7 +309,7 @@ def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
                     fitted, color=color, lw=1.0, ls=":", label=f"{key} (fit) = {fitted:.3g} s"
                 )
         ax.set_title(f"{row['step_id']}: {row['description'] or 'no change'}", fontsize=7)
-        ax.set(xlabel="t − t_step (s)", ylabel="V (V)")
+        ax.set(xlabel=r"$t - t_{step}$ (s)", ylabel=label("V_V"))
         ax.legend(fontsize=6, loc="best")
     fig.tight_layout()
     savefig(fig, path)

@@ -1,6 +1,6 @@
 """Calibration of the bench's physical parameters toward the paper's reported behaviour.
 
-Targets (SPEC Sec. 4), all from Yang et al. (the paper):
+Targets, all from Yang et al. (the paper, numbers from :mod:`dmfcflow.paper`):
 
 * the open-circuit sub-model (printed k1-k4, V_th = 1.21 V) at the 45 design points;
 * the resistance sub-model (printed k5-k7) over 298-343 K: the bench ASR has the same
@@ -26,15 +26,16 @@ from dmfcflow.bench.campaign_tables import DESIGN_RUNS, REFERENCE_RUNS
 from dmfcflow.bench.channel import solve
 from dmfcflow.bench.parameters import T_REF_K, BenchParameters
 from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.model.semi_empirical import area_specific_resistance as paper_asr
 from dmfcflow.model.semi_empirical import open_circuit_voltage as paper_ocv
+from dmfcflow.paper import unoptimised_voltages
 
-#: Table 2 of the paper: (case, T_K, C_M, F_M, F_A, j_A_cm2, V_V reported).
-TABLE2_TARGETS: tuple[tuple[str, float, float, float, float, float, float], ...] = (
-    ("case_1", 323.0, 0.25, 4.0, 81.2, 0.02, 0.3556),
-    ("case_1", 323.0, 0.25, 4.0, 81.2, 0.06, 0.0768),
-    ("case_2", 323.0, 0.50, 5.0, 140.8, 0.02, 0.4638),
-    ("case_2", 323.0, 0.50, 5.0, 140.8, 0.06, 0.2092),
+#: Table 2 of the paper: (case, T_K, C_M, F_M, F_A, j_A_cm2, V_V reported), read from
+#: :mod:`dmfcflow.paper` (Sec. 3.1, Table 2).
+TABLE2_TARGETS: tuple[tuple[str, float, float, float, float, float, float], ...] = tuple(
+    (f"case_{r['case']}", *(r[c] for c in OPERATING_POINT), r["j_A_cm2"], r["V_V"])
+    for r in unoptimised_voltages()
 )
 
 #: Calibrated parameters: name -> (lower bound, upper bound, log-scaled?).
@@ -61,7 +62,7 @@ OCV_WINDOW_SCALE_V = 0.002
 
 
 def design_points() -> np.ndarray:
-    """The 45 design operating points (T_K, C_M_mol_L, F_M_ccm, F_A_sccm), (45, 4)."""
+    """The 45 design operating points (columns :data:`OPERATING_POINT`), (45, 4)."""
     return np.array([r[1:] for r in DESIGN_RUNS], dtype=float)
 
 
@@ -132,14 +133,14 @@ def _unpack(theta, names, base: BenchParameters) -> BenchParameters:
 
 
 def _ocv(p: BenchParameters, X: np.ndarray) -> np.ndarray:
-    return solve(X[:, 0], X[:, 1], X[:, 2], X[:, 3], 0.0, p).V_V
+    return solve(0.0, X[:, 0], X[:, 1], X[:, 2], X[:, 3], p).V_V
 
 
 def _residual_parts(p: BenchParameters, X_design: np.ndarray):
     ocv_target = paper_ocv(X_design[:, 0], X_design[:, 1], X_design[:, 3], published_parameters())
     ocv = _ocv(p, X_design)
     t2 = np.array([c[1:6] for c in TABLE2_TARGETS])
-    v2 = solve(t2[:, 0], t2[:, 1], t2[:, 2], t2[:, 3], t2[:, 4], p).V_V
+    v2 = solve(t2[:, 4], t2[:, 0], t2[:, 1], t2[:, 2], t2[:, 3], p).V_V
     target2 = np.array([c[6] for c in TABLE2_TARGETS])
     return ocv - ocv_target, v2 - target2, v2
 

@@ -180,7 +180,7 @@ def generate_tables(
     n_grid = int(np.floor(settings.j_max_A_cm2 / settings.j_step_A_cm2 + 1e-9)) + 1
     j_grid = np.round(np.arange(n_grid) * settings.j_step_A_cm2, 10)
     X = plan[list(FACTORS)].to_numpy(dtype=float)
-    sol = solve(X[:, 0, None], X[:, 1, None], X[:, 2, None], X[:, 3, None], j_grid, p)
+    sol = solve(j_grid, X[:, 0, None], X[:, 1, None], X[:, 2, None], X[:, 3, None], p)
     dwell_h = settings.dwell_s / 3600.0
 
     runs, points = [], []

@@ -8,6 +8,10 @@ the semi-empirical validation cases (Table 3), ``R1..R2`` the unoptimised cases
 
 from __future__ import annotations
 
+from dmfcflow.data.design import PAPER_DESIGN_LEVELS
+from dmfcflow.model.quantities import OPERATING_POINT
+from dmfcflow.paper import operating_point, paper, validation_cases
+
 #: The 45 uniform-design runs of the paper's appendix table, transcribed exactly
 #: (run, T_K, C_M_mol_L, F_M_ccm, F_A_sccm). Run 2's air flow is printed 125.5 (every
 #: other run at that level is 125.2); the printed value is kept.
@@ -60,22 +64,14 @@ DESIGN_RUNS: tuple[tuple[int, float, float, float, float], ...] = (
 )
 
 #: Table 3 (validation of the semi-empirical model): (case, T_K, C_M, F_M, F_A).
-VALIDATION_RUNS: tuple[tuple[int, float, float, float, float], ...] = (
-    (1, 298.0, 1.0, 4.5, 125.2),
-    (2, 323.0, 0.25, 4.0, 81.2),
-    (3, 343.0, 0.5, 5.0, 140.8),
+VALIDATION_RUNS: tuple[tuple[int, float, float, float, float], ...] = tuple(
+    (int(c["case"]), *(float(c[k]) for k in OPERATING_POINT)) for c in validation_cases()
 )
 
 #: Table 2 (unoptimised cases with large voltage variation): (case, T_K, C_M, F_M, F_A).
-REFERENCE_RUNS: tuple[tuple[int, float, float, float, float], ...] = (
-    (1, 323.0, 0.25, 4.0, 81.2),
-    (2, 323.0, 0.50, 5.0, 140.8),
+REFERENCE_RUNS: tuple[tuple[int, float, float, float, float], ...] = tuple(
+    (int(c["case"]), *operating_point(c)) for c in paper()["unoptimised_cases"]["cases"]
 )
 
 #: The five design levels of each factor (F_A: 125.2; run 2's 125.5 is a printed outlier).
-DESIGN_LEVELS: dict[str, tuple[float, ...]] = {
-    "T_K": (298.0, 313.0, 323.0, 333.0, 343.0),
-    "C_M_mol_L": (0.25, 0.5, 1.0, 1.5, 2.0),
-    "F_M_ccm": (3.5, 4.0, 4.5, 5.0, 5.5),
-    "F_A_sccm": (81.2, 93.6, 108.7, 125.2, 140.8),
-}
+DESIGN_LEVELS: dict[str, tuple[float, ...]] = PAPER_DESIGN_LEVELS

@@ -299,17 +299,20 @@ def _newton(jreq, n_in, nO2_in, n_air, Q, A_s, N, s: SegmentProperties, tol, max
 
 
 def solve(
+    j_A_cm2,
     T_K,
     C_M_mol_L,
     F_M_ccm,
     F_A_sccm,
-    j_A_cm2,
     params: BenchParameters | None = None,
     degradation_h=0.0,
     tol: float = 1e-13,
     max_iter: int = 300,
 ) -> BenchSolution:
-    """Solve the bench for arrays of operating points and current densities (broadcast).
+    """Solve the bench for arrays of current densities and operating points (broadcast).
+
+    Arguments in the order of the model's ``cell_voltage(j, T, C_M, F_M, F_A)`` (paper
+    eq. 1): current density first, then the operating point.
 
     Returns a :class:`BenchSolution` whose fields have the broadcast shape of the inputs
     (profiles an extra trailing axis of length ``n_segments``).
@@ -408,34 +411,34 @@ def solve(
 
 def limiting_current_density(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, params=None):
     """Cell limiting current density (A/cm2) of the bench, broadcast over the inputs."""
-    return solve(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, 0.0, params).j_lim_A_cm2
+    return solve(0.0, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, params).j_lim_A_cm2
 
 
 def simulate(
+    j_A_cm2: float,
     T_K: float,
     C_M_mol_L: float,
     F_M_ccm: float,
     F_A_sccm: float,
-    j_A_cm2: float,
     params: BenchParameters | None = None,
     degradation_h: float = 0.0,
 ) -> SteadyState:
     """Steady state of the bench at one operating point and current density.
 
-    T in K, C_M in mol/L, F_M in cm3/min, F_A in sccm, j in A/cm2; ``degradation_h`` are
+    j in A/cm2, T in K, C_M in mol/L, F_M in cm3/min, F_A in sccm; ``degradation_h`` are
     the cell's operating hours (voltage loss ``degradation_rate_V_h`` per hour).
     """
     for name, v in (
+        ("j_A_cm2", j_A_cm2),
         ("T_K", T_K),
         ("C_M_mol_L", C_M_mol_L),
         ("F_M_ccm", F_M_ccm),
         ("F_A_sccm", F_A_sccm),
-        ("j_A_cm2", j_A_cm2),
         ("degradation_h", degradation_h),
     ):
         if np.ndim(v) != 0:
             raise BenchInputError(f"simulate takes scalars; {name} has shape {np.shape(v)}")
-    sol = solve(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2, params, degradation_h)
+    sol = solve(j_A_cm2, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, params, degradation_h)
     p = _params(params)
     return SteadyState(
         V_V=float(sol.V_V),
@@ -468,7 +471,7 @@ POLARIZATION_COLUMNS = (
 
 
 def polarization_curve(
-    T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_array, params: BenchParameters | None = None
+    j_array, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, params: BenchParameters | None = None
 ) -> pd.DataFrame:
     """Polarization curve at one operating point: one row per current density.
 
@@ -477,7 +480,7 @@ def polarization_curve(
     beyond the limiting current have NaN in every column but j_A_cm2.
     """
     j = np.asarray(j_array, dtype=float).reshape(-1)
-    sol = solve(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j, params)
+    sol = solve(j, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, params)
     c = sol.c_interface_mol_L
     return pd.DataFrame(
         {

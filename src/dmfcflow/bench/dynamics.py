@@ -26,8 +26,9 @@ import pandas as pd
 
 from dmfcflow.bench.channel import solve
 from dmfcflow.bench.parameters import BenchParameters
+from dmfcflow.model.quantities import OPERATING_POINT
 
-FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+FACTORS: tuple[str, ...] = OPERATING_POINT
 
 
 @dataclass(frozen=True)
@@ -111,17 +112,17 @@ def step_response(
     t = np.asarray(t_s, dtype=float)
     eff = effective_operating_point(t, t_step_s, before, after, dyn)
     V_qs = solve(
+        j_A_cm2,
         eff["T_K"],
         eff["C_M_mol_L"],
         eff["F_M_ccm"],
         eff["F_A_sccm"],
-        j_A_cm2,
         params,
         degradation_h,
     ).V_V
     if not np.all(np.isfinite(V_qs)):
         raise ValueError(f"the step reaches the limiting current at j = {j_A_cm2} A/cm2")
-    V0 = solve(*(before[k] for k in FACTORS), j_A_cm2, params, degradation_h).V_V
+    V0 = solve(j_A_cm2, *(before[k] for k in FACTORS), params, degradation_h).V_V
     V = first_order_filter(t, V_qs, dyn.tau_cell_s, float(V0))
     out = {"t_s": t, "V_V": V, "j_A_cm2": np.full(t.shape, float(j_A_cm2))}
     for key in FACTORS:

@@ -16,6 +16,9 @@ from pathlib import Path
 
 import yaml
 
+from dmfcflow.model.parameters import read_parameter_document
+from dmfcflow.model.quantities import unit
+
 #: Reference temperature of every Arrhenius law of the bench (K).
 T_REF_K = 323.15
 
@@ -115,37 +118,22 @@ def physical_fields() -> tuple[str, ...]:
 
 
 def parameters_from_document(doc: dict, source: str = "<document>") -> BenchParameters:
-    """Build a parameter set from the parsed YAML document of a bench parameter file."""
-    if not isinstance(doc, dict) or not isinstance(doc.get("parameters"), dict):
-        raise BenchParameterError(f"{source}: a bench parameter file needs a 'parameters' mapping")
-    known = set(physical_fields())
-    values, units, descriptions, citations = {}, {}, {}, {}
-    for key, entry in doc["parameters"].items():
-        if key not in known:
-            raise BenchParameterError(
-                f"{source}: unknown bench parameter {key!r}; expected one of {sorted(known)}"
-            )
-        if isinstance(entry, dict):
-            if "value" not in entry:
-                raise BenchParameterError(f"{source}: parameter {key!r} has no 'value'")
-            values[key] = entry["value"]
-            units[key] = str(entry.get("unit", ""))
-            descriptions[key] = str(entry.get("description", ""))
-            citations[key] = str(entry.get("citation", ""))
-        else:
-            values[key] = entry
-    missing = known - set(values)
+    """Build a parameter set from the parsed YAML document of a bench parameter file
+    (the shape of :func:`dmfcflow.model.parameters.read_parameter_document`)."""
+    known = physical_fields()
+    d = read_parameter_document(doc, source, known, "bench parameter file", BenchParameterError)
+    missing = set(known) - set(d.values)
     if missing:
         raise BenchParameterError(f"{source}: missing bench parameter(s) {sorted(missing)}")
     try:
         return BenchParameters(
-            **values,
-            name=str(doc.get("name", source)),
-            citation=str(doc.get("citation", "")).strip(),
-            units=units,
-            descriptions=descriptions,
-            citations=citations,
-            provenance=dict(doc.get("provenance", {}) or {}),
+            **d.values,
+            name=d.name,
+            citation=d.citation,
+            units=d.units,
+            descriptions=d.descriptions,
+            citations=d.citations,
+            provenance=d.provenance,
         )
     except (TypeError, ValueError) as err:
         raise BenchParameterError(f"{source}: {err}") from None
@@ -177,7 +165,11 @@ CALIBRATED = "calibrated (dmfcflow.bench.calibration, see provenance)"
 
 #: name -> (unit, description, citation) of every physical parameter.
 PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
-    "active_area_cm2": ("cm2", "active area, 30.94 x 30.65 mm2", _PAPER + ", Sec. 2.1"),
+    "active_area_cm2": (
+        unit("active_area_cm2"),
+        "active area, 30.94 x 30.65 mm2",
+        _PAPER + ", Sec. 2.1",
+    ),
     "channel_length_cm": ("cm", "serpentine channel length (12 U-turns)", _PAPER + ", Sec. 2.1"),
     "n_segments": ("1", "segments of the along-channel discretisation", "model choice"),
     "E_rev_298_V": ("V", "reversible cell voltage at 298.15 K", _PAPER + " (V_th = 1.21 V)"),
@@ -191,7 +183,11 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
         "anode channel-side mass-transfer coefficient at F_M_ref, 323.15 K",
         CALIBRATED,
     ),
-    "F_M_ref_ccm": ("cm3/min", "reference feed flow of the channel mass transfer", "model choice"),
+    "F_M_ref_ccm": (
+        unit("F_M_ccm"),
+        "reference feed flow of the channel mass transfer",
+        "model choice",
+    ),
     "channel_flow_exponent": (
         "1",
         "k_channel ~ F_M^exponent (Leveque: 1/3)",
@@ -221,21 +217,25 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     ),
     "E_drag_K": ("K", "temperature dependence of the drag coefficient", _GARCIA),
     "c_water_mol_L": (
-        "mol/L",
+        unit("C_M_mol_L"),
         "water concentration of the dilute feed",
         "liquid water, 55.5 mol/L",
     ),
     "j0_anode_ref_A_cm2": (
-        "A/cm2",
+        unit("j_A_cm2"),
         "anode exchange current density at c_ref, 323.15 K (geometric)",
         CALIBRATED,
     ),
     "alpha_anode": ("1", "anode transfer coefficient", CALIBRATED),
     "order_anode": ("1", "reaction order of methanol oxidation", CALIBRATED),
     "E_anode_K": ("K", "activation temperature of methanol oxidation (35.57 kJ/mol)", _GARCIA),
-    "c_ref_mol_L": ("mol/L", "reference methanol concentration of the kinetics", "model choice"),
+    "c_ref_mol_L": (
+        unit("C_M_mol_L"),
+        "reference methanol concentration of the kinetics",
+        "model choice",
+    ),
     "j0_cathode_ref_A_cm2": (
-        "A/cm2",
+        unit("j_A_cm2"),
         "cathode exchange current density at 323.15 K in air (geometric)",
         CALIBRATED,
     ),
@@ -247,10 +247,14 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
         "cathode O2 mass-transfer coefficient at F_A_ref (per mole fraction)",
         CALIBRATED,
     ),
-    "F_A_ref_sccm": ("sccm", "reference air flow of the cathode mass transfer", "model choice"),
+    "F_A_ref_sccm": (
+        unit("F_A_sccm"),
+        "reference air flow of the cathode mass transfer",
+        "model choice",
+    ),
     "h_O2_flow_exponent": ("1", "h_O2 ~ F_A^exponent (convection and water removal)", CALIBRATED),
     "asr_ref_ohm_cm2": (
-        "ohm cm2",
+        unit("asr_ohm_cm2"),
         "area-specific resistance at 323.15 K",
         "fitted to the paper's resistance sub-model k5 exp(k6/T + k7), 298-343 K",
     ),

@@ -30,17 +30,16 @@ import pandas as pd
 import statsmodels.api as sm
 import statsmodels.formula.api as smf
 
+from dmfcflow.model.quantities import OPERATING_POINT, label
+
 SLOPE_MODELS = ("auto", "common", "linear_j", "per_j")
-RUN_COLUMNS = ("run_id", "purpose", "seq", "T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+RUN_COLUMNS = ("run_id", "purpose", "seq", *OPERATING_POINT)
 COMPENSATED_COLUMNS = (
     "run_id",
     "purpose",
     "seq",
     "t_h",
-    "T_K",
-    "C_M_mol_L",
-    "F_M_ccm",
-    "F_A_sccm",
+    *OPERATING_POINT,
     "j_A_cm2",
     "V_V",
     "V_comp_V",
@@ -300,8 +299,8 @@ def plot_degradation(readings: pd.DataFrame, fit: DegradationFit, compensated: p
             lw=1.0,
             label=f"{row.j_A_cm2:g} A/cm2: {1e3 * row.slope_V_h:.3f} mV/h",
         )
-    ax1.set_xlabel("operating time t_h (h)")
-    ax1.set_ylabel("V_V (V)")
+    ax1.set_xlabel(label("t_h"))
+    ax1.set_ylabel(label("V_V"))
     ax1.set_title(f"degradation runs; common slope {1e3 * fit.common_slope_V_h:.3f} mV/h")
     ax1.legend(fontsize=6, ncol=2)
     runs = sorted(readings["run_id"].unique())
@@ -311,8 +310,8 @@ def plot_degradation(readings: pd.DataFrame, fit: DegradationFit, compensated: p
         ax2.plot(curve["j_A_cm2"], curve["V_comp_V"], "-", color=COLORS[0], lw=1.0, alpha=0.6)
     ax2.plot([], [], "-", color=COLORS[1], lw=0.5, label="measured")
     ax2.plot([], [], "-", color=COLORS[0], lw=1.0, label="compensated")
-    ax2.set_xlabel("j_A_cm2 (A/cm2)")
-    ax2.set_ylabel("V_V (V)")
+    ax2.set_xlabel(label("j_A_cm2"))
+    ax2.set_ylabel(label("V_V"))
     ax2.set_title(f"{len(runs)} degradation runs before / after")
     ax2.legend()
     fig.tight_layout()

@@ -13,11 +13,11 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
+from dmfcflow.model.quantities import OPERATING_POINT
 
-FACTORS: tuple[str, ...] = OPERATING_POINT_COLUMNS
+FACTORS: tuple[str, ...] = OPERATING_POINT
 
-#: The paper's five design levels per factor (T in K, C_M in mol/L, F_M in ccm,
+#: The paper's five design levels per factor (T in K, C_M in mol/L, F_M in cm3/min,
 #: F_A in sccm). Source: Yang et al., appendix table of the uniform design.
 PAPER_DESIGN_LEVELS: dict[str, tuple[float, ...]] = {
     "T_K": (298.0, 313.0, 323.0, 333.0, 343.0),

@@ -40,7 +40,9 @@ import numpy as np
 import pandas as pd
 import yaml
 
-FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+from dmfcflow.model.quantities import OPERATING_POINT as FACTORS
+from dmfcflow.model.quantities import Limit, physical_limits
+
 PURPOSES: tuple[str, ...] = ("design", "degradation", "validation", "reference")
 MIN_POINTS_PER_RUN = 3
 MIN_SAMPLES_PER_STEP = 3
@@ -86,50 +88,11 @@ class Problem:
         return f"{where}: {self.message}"
 
 
-@dataclass(frozen=True)
-class Limit:
-    """Allowed closed/open interval ``[low, high]`` of a column, in ``unit``."""
-
-    low: float
-    high: float
-    unit: str
-    low_open: bool = False
-    high_open: bool = False
-    note: str = ""
-
-    def contains(self, value):
-        """Whether ``value`` (scalar or array; NaN is outside) lies in the interval."""
-        value = np.asarray(value, dtype=float)
-        above = value > self.low if self.low_open else value >= self.low
-        below = value < self.high if self.high_open else value <= self.high
-        return above & below
-
-    def describe(self) -> str:
-        left = "(" if self.low_open else "["
-        right = ")" if self.high_open else "]"
-        return f"{left}{self.low:g}, {self.high:g}{right} {self.unit}"
-
-
-# Physical limits of every numeric column (the README quotes this table). They reject
-# values that cannot be right for a liquid-fed single DMFC, and catch unit mix-ups;
-# they are deliberately wider than any design space (the paper's second stack ran to
-# 2.5 A/cm2, which passes).
-PHYSICAL_LIMITS: dict[str, Limit] = {
-    "T_K": Limit(273.0, 373.0, "K", note="liquid feed: between freezing and boiling water"),
-    "C_M_mol_L": Limit(0.0, 5.0, "mol/L", low_open=True, note="dilute methanol feed; ln(C_M)"),
-    "F_M_ccm": Limit(0.0, 100.0, "cm3/min", low_open=True, note="methanol solution feed > 0"),
-    "F_A_sccm": Limit(0.0, 5000.0, "sccm", low_open=True, note="air feed > 0"),
-    "j_A_cm2": Limit(0.0, 5.0, "A/cm2", note="above 5 looks like mA/cm2"),
-    "V_V": Limit(-0.05, 1.3, "V", note="below -0.05 V is negative beyond noise"),
-    "co2_ppm": Limit(0.0, 1.0e6, "ppm", note="a volume fraction"),
-    "asr_ohm_cm2": Limit(0.0, 10.0, "ohm cm2", low_open=True, note="above 10 looks like mOhm cm2"),
-    "t_h": Limit(0.0, 1.0e5, "h", note="cumulative operating hours"),
-    "start_h": Limit(0.0, 1.0e5, "h", note="cumulative hours at the start of the run"),
-    "t_s": Limit(0.0, 1.0e6, "s", note="time since the start of the step experiment"),
-    "t_step_s": Limit(0.0, 1.0e6, "s", note="time of the step within the experiment"),
-    "seq": Limit(0.0, 1.0e6, "-", note="integer run order"),
-    "active_area_cm2": Limit(0.0, 1.0e4, "cm2", low_open=True, note="cell.yaml"),
-}
+# Physical limits of every numeric column (the README quotes this table), from the table
+# of quantities (:mod:`dmfcflow.model.quantities`). They reject values that cannot be
+# right for a liquid-fed single DMFC, and catch unit mix-ups; they are deliberately wider
+# than any design space (the paper's second stack ran to 2.5 A/cm2, which passes).
+PHYSICAL_LIMITS: dict[str, Limit] = physical_limits()
 
 
 def _hint(column: str, value: float) -> str:

@@ -946,7 +946,7 @@ def bench_comparison(params, bounds, j_A_cm2=0.06, n=4):
     axes = [np.linspace(*bounds[k], n) for k in ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")]
     X = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 4)
     V_model = voltage_grid(X, np.array([j_A_cm2]), params)[:, 0]
-    V_bench = np.array([simulate(*x, j_A_cm2, params=bp).V_V for x in X], dtype=float)
+    V_bench = np.array([simulate(j_A_cm2, *x, params=bp).V_V for x in X], dtype=float)
     both = np.isfinite(V_model) & np.isfinite(V_bench)
     return {
         "j_A_cm2": j_A_cm2,

@@ -32,6 +32,7 @@ import pandas as pd
 from scipy.optimize import least_squares
 
 from dmfcflow.model.constants import FARADAY_C_MOL, STANDARD_MOLAR_VOLUME_CM3_MOL
+from dmfcflow.model.quantities import label
 
 T_REF_K = 323.15
 FORM = (
@@ -234,7 +235,7 @@ def plot_crossover(points: pd.DataFrame, model: CrossoverModel):
             color=color,
             label=f"{run['run_id']}: {run['T_K']:g} K, {run['C_M_mol_L']:g} M",
         )
-    ax2.set_xlabel("j_A_cm2 (A/cm2)")
+    ax2.set_xlabel(label("j_A_cm2"))
     ax2.set_ylabel("N_cross (nmol/(s cm2))")
     ax2.set_title("selected runs (dot: measured, line: model)")
     ax2.legend(fontsize=6)

@@ -15,8 +15,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-K_NAMES: tuple[str, ...] = tuple(f"k{i}" for i in range(1, 25))
-PARAMETER_NAMES: tuple[str, ...] = ("V_th_V", *K_NAMES)
+from dmfcflow.model.quantities import COEFFICIENTS, QUANTITIES, unit
+
+K_NAMES: tuple[str, ...] = COEFFICIENTS[1:]
+PARAMETER_NAMES: tuple[str, ...] = COEFFICIENTS
 SUBMODELS: dict[str, tuple[str, ...]] = {
     "open_circuit": ("V_th_V", "k1", "k2", "k3", "k4"),
     "resistance": ("k5", "k6", "k7"),
@@ -95,29 +97,71 @@ class ModelParameters:
         return cls(k, float(values.get("V_th_V", 1.21)), name, citation)
 
 
-def _from_document(doc: dict, source: str) -> ModelParameters:
-    try:
-        entries = doc["parameters"]
-    except (TypeError, KeyError):
-        raise ValueError(f"{source}: a parameter set needs a 'parameters' mapping") from None
-    values, units, descriptions, printed = {}, {}, {}, {}
-    for pname, entry in entries.items():
-        if pname not in PARAMETER_NAMES:
-            raise ValueError(f"{source}: unknown parameter {pname!r}")
-        if isinstance(entry, dict):
-            if "value" not in entry:
-                raise ValueError(f"{source}: parameter {pname!r} has no 'value'")
-            values[pname] = entry["value"]
-            units[pname] = str(entry.get("unit", ""))
-            descriptions[pname] = str(entry.get("description", ""))
-            if "printed" in entry:
-                printed[pname] = str(entry["printed"])
-        else:
-            values[pname] = entry
-    p = ModelParameters.from_mapping(
-        values, str(doc.get("name", source)), str(doc.get("citation", "")).strip()
+@dataclass(frozen=True)
+class ParameterDocument:
+    """The content of a parameter file (model or bench): ``parameters`` mapping each
+    name to ``{value, unit, description, citation[, printed]}`` or to a bare value."""
+
+    name: str
+    citation: str
+    values: dict
+    units: dict
+    descriptions: dict
+    citations: dict
+    printed: dict
+    provenance: dict
+
+
+def read_parameter_document(
+    doc, source: str, known, kind: str = "parameter set", error=ValueError
+) -> ParameterDocument:
+    """Read a parsed parameter YAML document of the shared shape.
+
+    ``known`` are the accepted parameter names; an unknown name, an entry without
+    ``value`` or a missing ``parameters`` mapping raises ``error`` naming ``source``.
+    Units are optional; a unit that disagrees with the table of quantities
+    (:mod:`dmfcflow.model.quantities`) for a name it knows raises too.
+    """
+    if not isinstance(doc, dict) or not isinstance(doc.get("parameters"), dict):
+        raise error(f"{source}: a {kind} needs a 'parameters' mapping")
+    values, units, descriptions, citations, printed = {}, {}, {}, {}, {}
+    for key, entry in doc["parameters"].items():
+        if key not in known:
+            raise error(f"{source}: unknown parameter {key!r}; expected one of {sorted(known)}")
+        if not isinstance(entry, dict):
+            values[key] = entry
+            continue
+        if "value" not in entry:
+            raise error(f"{source}: parameter {key!r} has no 'value'")
+        values[key] = entry["value"]
+        units[key] = str(entry.get("unit", ""))
+        descriptions[key] = str(entry.get("description", ""))
+        citations[key] = str(entry.get("citation", ""))
+        if "printed" in entry:
+            printed[key] = str(entry["printed"])
+        expected = QUANTITIES.get(key)
+        if units[key] and expected is not None and units[key] != expected.unit:
+            raise error(
+                f"{source}: parameter {key!r} has unit {units[key]!r}; "
+                f"the table of quantities says {expected.unit!r}"
+            )
+    return ParameterDocument(
+        str(doc.get("name", source)),
+        str(doc.get("citation", "")).strip(),
+        values,
+        units,
+        descriptions,
+        citations,
+        printed,
+        dict(doc.get("provenance", {}) or {}),
     )
-    return ModelParameters(p.k, p.V_th_V, p.name, p.citation, units, descriptions, printed)
+
+
+def _from_document(doc: dict, source: str) -> ModelParameters:
+    d = read_parameter_document(doc, source, PARAMETER_NAMES)
+    p = ModelParameters.from_mapping(d.values, d.name, d.citation)
+    units = {name: unit(name) for name in PARAMETER_NAMES} | {k: u for k, u in d.units.items() if u}
+    return ModelParameters(p.k, p.V_th_V, p.name, p.citation, units, d.descriptions, d.printed)
 
 
 def shipped_parameter_sets() -> list[str]:

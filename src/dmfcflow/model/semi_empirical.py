@@ -1,6 +1,7 @@
 """The simplified semi-empirical I-V model of an active DMFC (paper eq. 1).
 
-Units: T in K, C_M in mol/L, F_M in cm3/min, F_A in sccm, j in A/cm2, V in V.
+Units (:mod:`dmfcflow.model.quantities`): T in K, C_M in mol/L, F_M in cm3/min, F_A in
+sccm, j in A/cm2, V in V.
 Every function broadcasts over its arguments with numpy rules, so operating points of
 shape ``(n, 1)`` and current densities of shape ``(m,)`` give ``(n, m)`` voltages; the
 terms that depend only on the operating point are evaluated on the ``(n, 1)`` shape.
@@ -22,8 +23,11 @@ from __future__ import annotations
 import numpy as np
 
 from dmfcflow.model.parameters import ModelParameters
+from dmfcflow.model.quantities import OPERATING_POINT
 
-OPERATING_POINT_COLUMNS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+#: The operating-point columns (T, C_M, F_M, F_A); an alias of
+#: :data:`dmfcflow.model.quantities.OPERATING_POINT`, which defines them.
+OPERATING_POINT_COLUMNS: tuple[str, ...] = OPERATING_POINT
 
 
 def open_circuit_voltage(T_K, C_M_mol_L, F_A_sccm, p: ModelParameters):

@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow import __version__
-
-OP_KEYS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+from dmfcflow.model.quantities import OPERATING_POINT, quantity, unit
+from dmfcflow.paper import paper, unoptimised_voltages
 
 
 def _json(path) -> dict:
@@ -158,6 +158,149 @@ def fit_summary(fit: dict, crossover: dict) -> dict:
     }
 
 
+def _paper_op_note(op: dict) -> str:
+    """``"322.8 K, 0.6 mol/L, 5.5 cm3/min, 140.8 sccm"``: an operating point with units."""
+    return ", ".join(f"{op[k]:g} {unit(k)}" for k in OPERATING_POINT)
+
+
+def _compare_table2(add, curves: dict[str, pd.DataFrame], paper_points: pd.DataFrame) -> None:
+    """Table 2 voltages with the active model (strategy curves) and the printed set."""
+    if "paper_baseline" in curves:
+        c = curves["paper_baseline"]
+        for r in unoptimised_voltages():
+            rows_case = c[c["strategy"] == f"case_{r['case']}"]
+            hit = rows_case[np.isclose(rows_case["j_A_cm2"], r["j_A_cm2"])]
+            add(
+                f"Table 2 case_{r['case']}: V at {r['j_A_cm2']} {unit('j_A_cm2')}",
+                r["V_V"],
+                _num(hit["V_V"].iloc[0]) if len(hit) else None,
+                unit("V_V"),
+                "active model",
+            )
+    pp = paper_points.set_index("point")
+    for point in ("case_1_j_min", "case_2_j_min"):
+        add(
+            f"printed coefficients: V at {point}",
+            _num(pp.loc[point, "reported_V_V"]),
+            _num(pp.loc[point, "predicted_V_V"]),
+            unit("V_V"),
+            "audit of the printed set",
+        )
+
+
+def _compare_strategies(add, summary: dict, doc: dict) -> None:
+    """Regular and adaptive optima (Sec. 3.2) and the on-demand adjustments (Sec. 3.4)."""
+    base = summary["scenarios"].get("paper_baseline")
+    if base:
+        reg, ada = doc["regular_optimum"], doc["adaptive_optimum"]
+        dev = [e["deviation_pct"] for e in reg["ends"]]
+        for alg, r in base["strategies"].get("regular", {}).items():
+            add(
+                f"paper_baseline regular ({alg}): deviation range",
+                f"{min(dev):g} … {max(dev):+g}",
+                f"{r['deviation_pct']['min']:.1f} … {r['deviation_pct']['max']:.1f}",
+                "%",
+                f"paper: {reg['algorithm']} at ({_paper_op_note(reg['operating_point'])}); ours at "
+                + ", ".join(
+                    f"{r['sections'][0]['operating_point'][k]:.4g}" for k in OPERATING_POINT
+                ),
+            )
+        for alg, r in base["strategies"].get("adaptive", {}).items():
+            add(
+                f"paper_baseline adaptive ({alg}): max |deviation|",
+                f"< {ada['max_abs_deviation_pct']:g}",
+                _num(max(abs(r["deviation_pct"]["min"] or 0), abs(r["deviation_pct"]["max"] or 0))),
+                "%",
+            )
+            add(
+                f"paper_baseline adaptive ({alg}): adjustments (switch j)",
+                f"{ada['n_adjustments']} (≈{ada['switch_j_A_cm2']:g})",
+                f"{r['n_adjustments']} ({', '.join(f'{j:.3f}' for j in r['switch_points_A_cm2'])})",
+                f"count ({unit('j_A_cm2')})",
+            )
+    for scen, item in doc["on_demand"].items():
+        s = summary["scenarios"].get(scen)
+        if not s:
+            continue
+        for alg, r in s["strategies"].get("adaptive", {}).items():
+            add(
+                f"{scen} adaptive ({alg}): adjustments",
+                item["n_adjustments"],
+                r["n_adjustments"],
+                "count",
+                f"reference minimum: {s['certification']['reference_n_adjustments']}",
+            )
+
+
+def _compare_mechanism_efficiency(add, summary: dict, doc: dict) -> None:
+    """Interface methanol (Sec. 3.3, Fig. 6) and mean efficiencies (Sec. 4.2, Fig. 9)."""
+    base = summary["scenarios"].get("paper_baseline")
+    if not base:
+        return
+    mech = base["interface_methanol_mean_mol_L"]
+    for strategy in ("regular", "adaptive"):
+        paper_c = doc["interface_methanol"][strategy]
+        for alg, points in mech.get(strategy, {}).items():
+            add(
+                f"interface methanol, {strategy} ({alg}): j_min → j_max",
+                f"{paper_c['j_min']:.2f} → {paper_c['j_max']:.2f}",
+                f"{points.get('j_min', float('nan')):.3f} → "
+                f"{points.get('j_max', float('nan')):.3f}",
+                unit("C_M_mol_L"),
+                "paper: 3-D CFD; ours: along-channel bench model",
+            )
+    stack = doc["second_stack"]
+    eta = stack["mean_efficiency_pct"]
+    for alg in base["strategies"].get("adaptive", {}):
+        reg = base["strategies"]["regular"].get(alg, {}).get("mean_efficiency_pct")
+        ada = base["strategies"]["adaptive"][alg]["mean_efficiency_pct"]
+        add(
+            f"mean efficiency regular → adaptive ({alg})",
+            f"{eta['unoptimised']:g} → {eta['adaptive']:g}",
+            f"{reg:.2f} → {ada:.2f}" if reg is not None and ada is not None else None,
+            "%",
+            f"paper: unoptimised vs adaptive on a second {stack['active_area_cm2']:g} "
+            f"{unit('active_area_cm2')} stack at {stack['j_min_A_cm2']:g}-"
+            f"{stack['j_max_A_cm2']:g} {unit('j_A_cm2')}",
+        )
+
+
+def _compare_response_sensitivity(
+    add, response: pd.DataFrame, sensitivity: pd.DataFrame, doc: dict
+) -> None:
+    """Response time (Sec. 4.3, Fig. 10) and effect directions (Sec. 2.2, Fig. 2)."""
+    if len(response):
+        t90 = pd.to_numeric(response.get("t90_fit_s", response.get("t90_s")), errors="coerce")
+        add(
+            "flow-rate step: 90 % response time (slowest step)",
+            f"< {doc['response']['max_response_time_s']:g}",
+            _num(t90.max()) if t90.notna().any() else None,
+            unit("t_s"),
+        )
+    if len(sensitivity):
+        effects = doc["effect_directions"]
+        symbols = {
+            d: ", ".join(quantity(f).symbol for f, v in effects["directions"].items() if v == d)
+            for d in ("falls", "rises")
+        }
+        data = sensitivity[sensitivity["source"] == "design_data"]
+        agree = int(data["direction_agrees"].astype(bool).sum())
+        add(
+            "sensitivity: factor directions agreeing with the paper (design data)",
+            f"{len(data)}/{len(data)}",
+            f"{agree}/{len(data)}",
+            "count",
+            f"paper: V falls with {symbols['falls']}, rises with {symbols['rises']}",
+        )
+        weakest = data.groupby("j_A_cm2")["weakest_agrees"].all()
+        add(
+            f"sensitivity: {quantity(effects['weakest']).symbol} the weakest factor (design data)",
+            "yes",
+            f"{int(weakest.sum())}/{len(weakest)} reference j",
+            "count",
+        )
+
+
 def paper_comparison(
     summary: dict,
     paper_points: pd.DataFrame,
@@ -165,7 +308,11 @@ def paper_comparison(
     sensitivity: pd.DataFrame,
     curves: dict[str, pd.DataFrame],
 ) -> pd.DataFrame:
-    """Every number the paper reports that this workflow reproduces, beside ours (SPEC §6)."""
+    """Every number the paper reports that this workflow reproduces, beside ours.
+
+    The paper's numbers come from :mod:`dmfcflow.paper` (``yang2019.yaml``); the table's
+    columns are documented in ``docs/`` and ``workflow/schemas/summary.schema.yaml``.
+    """
     rows = []
 
     def add(quantity, paper, ours, unit, note=""):
@@ -175,112 +322,11 @@ def paper_comparison(
             {"quantity": quantity, "paper": paper, "this_run": ours, "unit": unit, "note": note}
         )
 
-    base = summary["scenarios"].get("paper_baseline")
-    # Table 2 cases with the active model (from the strategy curves)
-    if "paper_baseline" in curves:
-        c = curves["paper_baseline"]
-        for case, values in (("case_1", (0.3556, 0.0768)), ("case_2", (0.4638, 0.2092))):
-            rows_case = c[c["strategy"] == case]
-            for j, v in zip((0.02, 0.06), values, strict=True):
-                hit = rows_case[np.isclose(rows_case["j_A_cm2"], j)]
-                add(
-                    f"Table 2 {case}: V at {j} A/cm2",
-                    v,
-                    _num(hit["V_V"].iloc[0]) if len(hit) else None,
-                    "V",
-                    "active model",
-                )
-    pp = paper_points.set_index("point")
-    for point in ("case_1_j_min", "case_2_j_min"):
-        add(
-            f"printed coefficients: V at {point}",
-            _num(pp.loc[point, "reported_V_V"]),
-            _num(pp.loc[point, "predicted_V_V"]),
-            "V",
-            "audit of the printed set",
-        )
-    if base:
-        for alg, r in base["strategies"].get("regular", {}).items():
-            add(
-                f"paper_baseline regular ({alg}): deviation range",
-                "-41.8 … +40.93",
-                f"{r['deviation_pct']['min']:.1f} … {r['deviation_pct']['max']:.1f}",
-                "%",
-                "paper: GA at (322.8 K, 0.6 M, 5.5 ccm, 140.8 sccm); ours at "
-                + ", ".join(f"{r['sections'][0]['operating_point'][k]:.4g}" for k in OP_KEYS),
-            )
-        for alg, r in base["strategies"].get("adaptive", {}).items():
-            add(
-                f"paper_baseline adaptive ({alg}): max |deviation|",
-                "< 20",
-                _num(max(abs(r["deviation_pct"]["min"] or 0), abs(r["deviation_pct"]["max"] or 0))),
-                "%",
-            )
-            add(
-                f"paper_baseline adaptive ({alg}): adjustments (switch j)",
-                "1 (≈0.04)",
-                f"{r['n_adjustments']} ({', '.join(f'{j:.3f}' for j in r['switch_points_A_cm2'])})",
-                "count (A/cm2)",
-            )
-    for scen, paper_n in (("tight_band", 2), ("wide_range", 2)):
-        s = summary["scenarios"].get(scen)
-        if not s:
-            continue
-        for alg, r in s["strategies"].get("adaptive", {}).items():
-            add(
-                f"{scen} adaptive ({alg}): adjustments",
-                paper_n,
-                r["n_adjustments"],
-                "count",
-                f"reference minimum: {s['certification']['reference_n_adjustments']}",
-            )
-    if base:
-        mech = base["interface_methanol_mean_mol_L"]
-        for strategy, paper in (("regular", "0.30 → 0.17"), ("adaptive", "0.63 → 0.08")):
-            for alg, points in mech.get(strategy, {}).items():
-                add(
-                    f"interface methanol, {strategy} ({alg}): j_min → j_max",
-                    paper,
-                    f"{points.get('j_min', float('nan')):.3f} → "
-                    f"{points.get('j_max', float('nan')):.3f}",
-                    "mol/L",
-                    "paper: 3-D CFD; ours: along-channel bench model",
-                )
-        for alg in base["strategies"].get("adaptive", {}):
-            reg = base["strategies"]["regular"].get(alg, {}).get("mean_efficiency_pct")
-            ada = base["strategies"]["adaptive"][alg]["mean_efficiency_pct"]
-            add(
-                f"mean efficiency regular → adaptive ({alg})",
-                "11.4 → 12.2",
-                f"{reg:.2f} → {ada:.2f}" if reg is not None and ada is not None else None,
-                "%",
-                "paper: unoptimised vs adaptive on a second 25 cm2 stack at 0.5-2.5 A/cm2",
-            )
-    if len(response):
-        t90 = pd.to_numeric(response.get("t90_fit_s", response.get("t90_s")), errors="coerce")
-        add(
-            "flow-rate step: 90 % response time (slowest step)",
-            "< 5",
-            _num(t90.max()) if t90.notna().any() else None,
-            "s",
-        )
-    if len(sensitivity):
-        data = sensitivity[sensitivity["source"] == "design_data"]
-        agree = int(data["direction_agrees"].astype(bool).sum())
-        add(
-            "sensitivity: factor directions agreeing with the paper (design data)",
-            f"{len(data)}/{len(data)}",
-            f"{agree}/{len(data)}",
-            "count",
-            "paper: V falls with C_M, rises with T, F_A, F_M",
-        )
-        weakest = data.groupby("j_A_cm2")["weakest_agrees"].all()
-        add(
-            "sensitivity: F_M the weakest factor (design data)",
-            "yes",
-            f"{int(weakest.sum())}/{len(weakest)} reference j",
-            "count",
-        )
+    doc = paper()
+    _compare_table2(add, curves, paper_points)
+    _compare_strategies(add, summary, doc)
+    _compare_mechanism_efficiency(add, summary, doc)
+    _compare_response_sensitivity(add, response, sensitivity, doc)
     return pd.DataFrame(rows)
 
 

@@ -33,6 +33,7 @@ import pandas as pd
 from dmfcflow.data.design import FACTORS, check_levels, snap_runs
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.semi_empirical import cell_voltage, voltage_grid
+from dmfcflow.paper import effect_directions
 
 MISSING_TREATMENTS: tuple[str, ...] = ("drop", "drop_run", "error")
 
@@ -50,15 +51,11 @@ FACTOR_LABELS: dict[str, str] = {
 }
 
 #: The paper's qualitative findings (Sec. 2.2, Fig. 2): voltage falls with C_M, rises
-#: with T, F_A and F_M; F_M has the weakest effect.
-PAPER_DIRECTIONS: dict[str, str] = {
-    "T_K": "rises",
-    "C_M_mol_L": "falls",
-    "F_M_ccm": "rises",
-    "F_A_sccm": "rises",
-}
-PAPER_WEAKEST = "F_M_ccm"
-PAPER_CITATION = "Yang et al., Sec. 2.2 and Fig. 2 (Minitab main-effects analysis)"
+#: with T, F_A and F_M; F_M has the weakest effect (from :mod:`dmfcflow.paper`).
+_EFFECTS = effect_directions()
+PAPER_DIRECTIONS: dict[str, str] = {f: _EFFECTS["directions"][f] for f in FACTORS}
+PAPER_WEAKEST: str = _EFFECTS["weakest"]
+PAPER_CITATION: str = _EFFECTS["citation"]
 
 RESPONSE_COLUMNS = (
     "run_id",

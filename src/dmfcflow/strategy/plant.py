@@ -52,7 +52,7 @@ def bench_plant(degradation_h: float = 0.0, params=None) -> PlantFn:
 
     def plant_fn(x, j_A_cm2):
         j = np.asarray(j_A_cm2, dtype=float).reshape(-1)
-        sol = solve(*map(float, x), j, bench_params, degradation_h)
+        sol = solve(j, *map(float, x), bench_params, degradation_h)
         V = np.asarray(sol.V_V, dtype=float).reshape(-1)
         limited = np.asarray(sol.limited, dtype=bool).reshape(-1)
         return V, limited
