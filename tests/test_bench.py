@@ -205,3 +205,21 @@ def test_concentration_step_has_a_transport_delay():
     V0 = simulate(0.04, *before.values()).V_V
     assert np.allclose(df["V_V"][t <= 10.0 + delay], V0, atol=1e-12)
     assert df["V_V"].iloc[-1] == pytest.approx(simulate(0.04, *after.values()).V_V, abs=1e-5)
+
+
+def test_bench_and_model_take_the_same_argument_order():
+    """j first, then the operating point, as cell_voltage(j, T, C_M, F_M, F_A, p)."""
+    import inspect
+
+    from dmfcflow.bench import polarization_curve as pc
+    from dmfcflow.model.quantities import OPERATING_POINT
+    from dmfcflow.model.semi_empirical import cell_voltage
+
+    def first_five(f):
+        return tuple(inspect.signature(f).parameters)[:5]
+
+    assert first_five(cell_voltage) == ("j_A_cm2", *OPERATING_POINT)
+    assert first_five(solve) == first_five(simulate) == first_five(cell_voltage)
+    assert tuple(inspect.signature(pc).parameters)[1:5] == OPERATING_POINT
+    kw = dict(zip(("j_A_cm2", *OPERATING_POINT), (0.04, *CENTRE), strict=True))
+    assert simulate(**kw).V_V == simulate(0.04, *CENTRE).V_V

@@ -8,7 +8,7 @@ Sec. 2.2) are in :data:`COEFFICIENTS`. Modules, CSV headers and figures take nam
 units and labels from here (:func:`unit`, :func:`label`, :func:`quantity`).
 
 Unit strings are plain text: ``cm2`` is cm², ``L2/mol2`` is L²/mol², a space multiplies,
-``1`` is dimensionless. The paper prints every flow in "ccm"; here the feed flow F_M is
+``1`` is dimensionless. The paper prints every flow in ccm; here the feed flow F_M is
 ``cm3/min`` and the air flow F_A ``sccm`` (standard cm³/min, 0 °C and 1 atm, see
 :mod:`dmfcflow.model.constants`).
 """

@@ -1,0 +1,193 @@
+"""The paper as data: every number has a place in the paper, and every consumer reads it."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dmfcflow import audit
+from dmfcflow import paper as paper_data
+from dmfcflow.bench.calibration import TABLE2_TARGETS
+from dmfcflow.bench.campaign_tables import REFERENCE_RUNS, VALIDATION_RUNS
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.quantities import OPERATING_POINT
+from dmfcflow.report.summary import paper_comparison
+from dmfcflow.sensitivity.core import PAPER_CITATION, PAPER_DIRECTIONS, PAPER_WEAKEST
+
+DOC = paper_data.paper()
+
+
+def _numbers_without_where(node, has_where=False, path="paper"):
+    """Paths of numeric leaves with no enclosing mapping that has a ``where``."""
+    if isinstance(node, dict):
+        has_where = has_where or bool(node.get("where"))
+        return [
+            p
+            for key, value in node.items()
+            for p in _numbers_without_where(value, has_where, f"{path}.{key}")
+        ]
+    if isinstance(node, list):
+        return [
+            p
+            for i, v in enumerate(node)
+            for p in _numbers_without_where(v, has_where, f"{path}[{i}]")
+        ]
+    if isinstance(node, (int, float)) and not isinstance(node, bool):
+        return [] if has_where else [path]
+    return []
+
+
+def test_every_number_has_a_where():
+    assert _numbers_without_where(DOC) == []
+    # and every item says where it stands in the paper's own terms
+    for key, item in DOC.items():
+        if isinstance(item, dict) and key != "on_demand":
+            assert str(item["where"]).startswith("Sec. "), key
+    for item in DOC["on_demand"].values():
+        assert item["where"].startswith("Sec. 3.4")
+
+
+def test_the_checker_finds_a_number_without_where():
+    assert _numbers_without_where({"a": {"b": [1.0]}, "c": {"where": "Sec. 1", "d": 2}}) == [
+        "paper.a.b[0]"
+    ]
+
+
+def test_a_copy_is_returned():
+    doc = paper_data.paper()
+    doc["regular_optimum"]["V_set_V"] = 99.0
+    assert paper_data.paper()["regular_optimum"]["V_set_V"] == 0.3
+
+
+def test_audit_points_equal_the_yaml():
+    points = {p["point"]: p for p in audit.PAPER_POINTS}
+    for case in DOC["unoptimised_cases"]["cases"]:
+        for v, end in zip(case["voltages"], ("j_min", "j_max"), strict=True):
+            row = points[f"case_{case['case']}_{end}"]
+            assert row["reported_V_V"] == v["V_V"] and row["j_A_cm2"] == v["j_A_cm2"]
+            assert [row[c] for c in OPERATING_POINT] == [
+                case["operating_point"][c] for c in OPERATING_POINT
+            ]
+            assert row["source"] == case["where"]
+    reg = DOC["regular_optimum"]
+    for end in reg["ends"]:
+        row = points[end["point"]]
+        assert row["reported_V_V"] == reg["V_set_V"] * (1 + end["deviation_pct"] / 100)
+        assert row["T_K"] == reg["operating_point"]["T_K"]
+    # the implied ends of the -41.8 % ... +40.93 % range at V_set = 0.3 V
+    assert points["regular_j_min"]["reported_V_V"] == pytest.approx(0.42279, abs=1e-12)
+    assert points["regular_j_max"]["reported_V_V"] == pytest.approx(0.1746, abs=1e-12)
+    bands = pd.DataFrame(audit._band_points()).set_index("point")
+    sections = DOC["adaptive_optimum"]["sections"] + DOC["on_demand"]["tight_band"]["sections"]
+    assert len(bands) == 2 * len(sections) == 10
+    for s in sections:
+        row = bands.loc[f"{s['name']}_end"]
+        assert row["j_A_cm2"] == s["j_end_A_cm2"] and row["source"] == s["where"]
+        assert row["F_A_sccm"] == s["operating_point"]["F_A_sccm"]
+    assert bands.loc["tight_left_start", "reported_min_V"] == pytest.approx(0.3 * 0.85)
+    assert bands.loc["adaptive_GA_left_start", "reported_max_V"] == pytest.approx(0.3 * 1.2)
+
+
+def test_calibration_and_campaign_tables_equal_the_yaml():
+    expected = [
+        (f"case_{c['case']}", *(c["operating_point"][k] for k in OPERATING_POINT), v["j_A_cm2"])
+        + (v["V_V"],)
+        for c in DOC["unoptimised_cases"]["cases"]
+        for v in c["voltages"]
+    ]
+    assert list(TABLE2_TARGETS) == expected
+    assert [r[1:] for r in REFERENCE_RUNS] == [
+        tuple(c["operating_point"][k] for k in OPERATING_POINT)
+        for c in DOC["unoptimised_cases"]["cases"]
+    ]
+    assert [r[1:] for r in VALIDATION_RUNS] == [
+        tuple(c[k] for k in OPERATING_POINT) for c in DOC["validation_cases"]["cases"]
+    ]
+    assert [r[0] for r in VALIDATION_RUNS] == [1, 2, 3]
+
+
+def test_sensitivity_directions_equal_the_yaml():
+    effects = DOC["effect_directions"]
+    assert PAPER_DIRECTIONS == {f: effects["directions"][f] for f in OPERATING_POINT}
+    assert PAPER_DIRECTIONS["C_M_mol_L"] == "falls"
+    assert PAPER_WEAKEST == effects["weakest"] == "F_M_ccm"
+    assert PAPER_CITATION == effects["citation"]
+
+
+def _toy_summary():
+    op = dict(zip(OPERATING_POINT, (320.0, 0.5, 5.0, 130.0), strict=True))
+
+    def strategy(n, switch, eta):
+        return {
+            "deviation_pct": {"min": -12.0, "max": 11.0},
+            "sections": [{"operating_point": op}],
+            "n_adjustments": n,
+            "switch_points_A_cm2": switch,
+            "mean_efficiency_pct": eta,
+        }
+
+    base = {
+        "strategies": {
+            "regular": {"GA": strategy(0, [], 10.0)},
+            "adaptive": {"GA": strategy(1, [0.041], 11.0)},
+        },
+        "interface_methanol_mean_mol_L": {
+            "regular": {"GA": {"j_min": 0.4, "j_max": 0.2}},
+            "adaptive": {"GA": {"j_min": 0.5, "j_max": 0.1}},
+        },
+    }
+    tight = {
+        "strategies": {"adaptive": {"GA": strategy(2, [0.03, 0.05], 11.0)}},
+        "certification": {"reference_n_adjustments": 2},
+    }
+    return {"scenarios": {"paper_baseline": base, "tight_band": tight}}
+
+
+def test_paper_comparison_reads_the_yaml():
+    j = np.array([0.02, 0.06])
+    curves = {
+        "paper_baseline": pd.DataFrame(
+            {"strategy": ["case_1"] * 2 + ["case_2"] * 2, "j_A_cm2": [*j, *j], "V_V": [0.3] * 4}
+        )
+    }
+    sensitivity = pd.DataFrame(
+        {
+            "source": ["design_data"] * 4,
+            "j_A_cm2": [0.02] * 4,
+            "direction_agrees": [True] * 4,
+            "weakest_agrees": [True] * 4,
+        }
+    )
+    table = paper_comparison(
+        _toy_summary(),
+        audit.paper_points_table(published_parameters()),
+        pd.DataFrame({"t90_fit_s": [2.0, 3.0]}),
+        sensitivity,
+        curves,
+    ).set_index("quantity")
+    paper = table["paper"]
+    for r in paper_data.unoptimised_voltages():
+        assert paper[f"Table 2 case_{r['case']}: V at {r['j_A_cm2']} A/cm2"] == r["V_V"]
+    assert paper["paper_baseline regular (GA): deviation range"] == "-41.8 … +40.93"
+    assert table.loc["paper_baseline regular (GA): deviation range", "note"].startswith(
+        "paper: GA at (322.8 K, 0.6 mol/L, 5.5 cm3/min, 140.8 sccm); ours at 320"
+    )
+    assert paper["paper_baseline adaptive (GA): max |deviation|"] == "< 20"
+    assert paper["paper_baseline adaptive (GA): adjustments (switch j)"] == "1 (≈0.04)"
+    assert paper["tight_band adaptive (GA): adjustments"] == 2
+    assert paper["interface methanol, regular (GA): j_min → j_max"] == "0.30 → 0.17"
+    assert paper["interface methanol, adaptive (GA): j_min → j_max"] == "0.63 → 0.08"
+    assert paper["mean efficiency regular → adaptive (GA)"] == "11.4 → 12.2"
+    assert paper["flow-rate step: 90 % response time (slowest step)"] == "< 5"
+    note = table.loc["sensitivity: factor directions agreeing with the paper (design data)"]
+    assert note["note"] == "paper: V falls with C_M, rises with T, F_A, F_M"
+    assert "sensitivity: F_M the weakest factor (design data)" in table.index
+    # a changed paper number shows up in the comparison: nothing is a literal
+    doc = paper_data.paper()
+    doc["second_stack"]["mean_efficiency_pct"]["adaptive"] = 13.0
+    rows = []
+    from dmfcflow.report import summary as summary_module
+
+    summary_module._compare_mechanism_efficiency(
+        lambda *a, **k: rows.append(a), _toy_summary(), doc
+    )
+    assert ("mean efficiency regular → adaptive (GA)", "11.4 → 13") in [r[:2] for r in rows]
