@@ -409,7 +409,8 @@ def test_local_derivatives_match_analytic_values():
     np.testing.assert_allclose(
         d.loc["F_A_sccm", "dV_over_range_V"], d.loc["F_A_sccm", "dV_dx"] * (140.8 - 81.2)
     )
-    assert d.loc["F_M_ccm", "dV_dx_unit"].iloc[0] == "V/ccm"
+    assert d.loc["F_M_ccm", "dV_dx_unit"].iloc[0] == "V/(cm3/min)"
+    assert d.loc["T_K", "dV_dx_unit"].iloc[0] == "V/K"
     assert d["success"].all()
     # one-sided at a bound, still the analytic value
     edge = local_derivatives(p, {**CENTRE, "F_M_ccm": 5.5}, BOUNDS, j).set_index("factor")

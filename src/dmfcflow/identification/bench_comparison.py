@@ -35,7 +35,7 @@ def bench_grid(
     grid = pd.DataFrame(X, columns=list(OPERATING_POINT))
     grid["j_A_cm2"] = float(j_A_cm2)
     grid["V_model_V"] = voltage_grid(X, np.array([j_A_cm2]), params)[:, 0]
-    grid["V_bench_V"] = np.array([simulate(*x, j_A_cm2, params=bp).V_V for x in X], dtype=float)
+    grid["V_bench_V"] = np.array([simulate(j_A_cm2, *x, params=bp).V_V for x in X], dtype=float)
     return grid
 
 

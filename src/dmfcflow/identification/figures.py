@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow.model.parameters import ModelParameters
+from dmfcflow.model.quantities import label
 from dmfcflow.model.semi_empirical import cell_voltage
 
 
@@ -35,10 +36,10 @@ def plot_parity(residuals: pd.DataFrame):
             float(residuals["V_comp_V"].max()) + 0.02,
         ]
         ax.plot(lims, lims, "-", color="0.3", lw=0.8)
-        ax.set_xlabel("measured V_comp_V (V)")
+        ax.set_xlabel("measured " + label("V_comp_V"))
         ax.set_title(title)
         ax.legend()
-    axes[0].set_ylabel("model V (V)")
+    axes[0].set_ylabel("model " + label("V_V"))
     fig.tight_layout()
     return fig
 
@@ -68,8 +69,8 @@ def plot_runs(points: pd.DataFrame, params: ModelParameters, voltage_column="V_c
         ax.set_title(str(run["run_id"]), fontsize=6, pad=2)
         ax.tick_params(labelsize=5)
         ax.grid(False)
-    fig.supxlabel("j_A_cm2 (A/cm2)", fontsize=8)
-    fig.supylabel("V_comp_V (V)", fontsize=8)
+    fig.supxlabel(label("j_A_cm2"), fontsize=8)
+    fig.supylabel(label("V_comp_V"), fontsize=8)
     fig.tight_layout(pad=0.3)
     return fig
 
@@ -90,8 +91,8 @@ def plot_validation(points: pd.DataFrame, params: ModelParameters, voltage_colum
         )
         ax.plot(j, V, "-", color=color, label=label)
         ax.plot(pts["j_A_cm2"], pts[voltage_column], "o", ms=3.5, color=color)
-    ax.set_xlabel("j_A_cm2 (A/cm2)")
-    ax.set_ylabel("V (V)")
+    ax.set_xlabel(label("j_A_cm2"))
+    ax.set_ylabel(label("V_V"))
     ax.set_ylim(bottom=min(0.0, float(points[voltage_column].min()) - 0.02))
     ax.set_title("validation runs (line: model, dot: measured)")
     ax.legend(fontsize=6)

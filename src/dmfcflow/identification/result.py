@@ -10,37 +10,13 @@ from typing import TYPE_CHECKING
 import pandas as pd
 
 from dmfcflow.model.parameters import K_NAMES, ModelParameters
+from dmfcflow.model.quantities import unit
 
 if TYPE_CHECKING:
     from dmfcflow.identification.varpro import ClosedCircuitResult
 
-UNITS = {
-    "V_th_V": "V",
-    "k1": "V/K",
-    "k2": "V/K",
-    "k3": "V/K",
-    "k4": "V",
-    "k5": "ohm cm2",
-    "k6": "K",
-    "k7": "1",
-    "k8": "V cm4/A2",
-    "k9": "V/K",
-    "k10": "V L2/mol2",
-    "k11": "V L/mol",
-    "k12": "V",
-    "k13": "1",
-    "k14": "1",
-    "k15": "A L/(cm2 mol)",
-    "k16": "K",
-    "k17": "V cm2/A",
-    "k18": "V/K",
-    "k19": "V L2/mol2",
-    "k20": "V L/mol",
-    "k21": "V",
-    "k22": "1",
-    "k23": "1",
-    "k24": "V cm4/A2",
-}
+#: Unit of every coefficient, from the table of quantities.
+UNITS = {name: unit(name) for name in ("V_th_V", *K_NAMES)}
 
 
 class IdentificationError(ValueError):

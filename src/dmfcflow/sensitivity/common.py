@@ -6,18 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
-FACTOR_UNITS: dict[str, str] = {
-    "T_K": "K",
-    "C_M_mol_L": "mol/L",
-    "F_M_ccm": "ccm",
-    "F_A_sccm": "sccm",
-}
-FACTOR_LABELS: dict[str, str] = {
-    "T_K": "T (K)",
-    "C_M_mol_L": "$C_M$ (mol/L)",
-    "F_M_ccm": "$F_M$ (ccm)",
-    "F_A_sccm": "$F_A$ (sccm)",
-}
+from dmfcflow.model.quantities import OPERATING_POINT, label, unit
+
+FACTOR_UNITS: dict[str, str] = {f: unit(f) for f in OPERATING_POINT}
+FACTOR_LABELS: dict[str, str] = {f: label(f) for f in OPERATING_POINT}
 
 
 class SensitivityError(ValueError):

@@ -14,6 +14,7 @@ import pandas as pd
 
 from dmfcflow.data.design import FACTORS
 from dmfcflow.model.parameters import ModelParameters
+from dmfcflow.model.quantities import per_unit
 from dmfcflow.model.semi_empirical import cell_voltage, voltage_grid
 from dmfcflow.sensitivity.common import (
     FACTOR_UNITS,
@@ -122,7 +123,7 @@ def local_derivatives(
                     "x_unit": FACTOR_UNITS[f],
                     "V_centre_V": float(V0[m]),
                     "dV_dx": d,
-                    "dV_dx_unit": f"V/{FACTOR_UNITS[f]}",
+                    "dV_dx_unit": per_unit("V", FACTOR_UNITS[f]),
                     "dV_dx_error": float(res.error[m]),
                     "dV_over_range_V": d * span,
                     "elasticity_V": d * x0[i],
