@@ -2,6 +2,8 @@
 # Thin entry point: configuration, validation, includes and the default target.
 from snakemake.utils import min_version, validate
 
+from dmfcflow.strategy.types import KINDS
+
 min_version("8.20")
 
 
@@ -17,6 +19,7 @@ include: "workflow/rules/common.smk"
 wildcard_constraints:
     scenario="|".join(SCENARIOS),
     algorithm="|".join(ALGORITHMS),
+    kind="|".join(KINDS),
 
 
 rule all:

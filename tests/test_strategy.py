@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 
@@ -11,9 +12,11 @@ import pytest
 
 from dmfcflow.strategy import (
     DecisionBounds,
+    Deviation,
     RegularProblem,
     Scenario,
     SectionProblem,
+    Strategy,
     certify,
     reference_adaptive,
     reference_regular,
@@ -21,6 +24,7 @@ from dmfcflow.strategy import (
     solve_regular,
 )
 from dmfcflow.strategy.curves import CURVE_COLUMNS, strategy_curves
+from dmfcflow.strategy.io import check_cases
 from dmfcflow.strategy.plant import plant_check, plant_summary
 from dmfcflow.strategy.reference import greedy_cover, run_ends
 
@@ -59,17 +63,17 @@ F_STAR = G0 * 0.02 / 0.30 * 100.0
 @pytest.mark.parametrize("algorithm", ["GA", "PSO"])
 def test_regular_finds_known_optimum(algorithm):
     res = solve_regular(BASE, toy_linear, BOUNDS, algorithm, **FAST)
-    assert res["status"] == "ok"
-    assert res["deviation_pct"]["max_abs"] == pytest.approx(F_STAR, rel=0.01)
-    assert res["deviation_pct"]["max_abs"] >= F_STAR - 1e-9  # cannot beat the optimum
-    u = unit([list(res["operating_point"].values())])[0]
+    assert res.status == "ok"
+    assert res.deviation_pct.max_abs == pytest.approx(F_STAR, rel=0.01)
+    assert res.deviation_pct.max_abs >= F_STAR - 1e-9  # cannot beat the optimum
+    u = unit([res.sections[0].point.vector()])[0]
     assert np.max(np.abs(u - CENTRE)) < 0.06
     # the deviation range is symmetric at the optimum
-    assert res["deviation_pct"]["min"] == pytest.approx(-res["deviation_pct"]["max"], abs=0.5)
-    hist = res["history"]
+    assert res.deviation_pct.min == pytest.approx(-res.deviation_pct.max, abs=0.5)
+    hist = res.history
     assert len(hist) == FAST["n_gen"]
     assert hist[-1]["f_best"] <= hist[0]["f_best"]
-    assert res["n_evaluations"] == hist[-1]["n_evaluations"]
+    assert res.n_evaluations == hist[-1]["n_evaluations"]
 
 
 def toy_limited(X, j):
@@ -90,17 +94,17 @@ def test_nan_is_infeasible_not_a_good_score():
     out = problem.evaluate(np.array([inside, outside]), return_as_dictionary=True)
     assert out["G"][0, 0] > 0 and out["G"][1, 0] == 0  # NaN points count as violation
     res = solve_regular(BASE, toy_limited, BOUNDS, "GA", **FAST)
-    assert res["status"] == "ok"
-    u0 = unit([list(res["operating_point"].values())])[0, 0]
+    assert res.status == "ok"
+    u0 = unit([res.sections[0].point.vector()])[0, 0]
     assert u0 >= 0.5
     # constrained optimum: u0 = 0.5 on the boundary
     u = CENTRE.copy()
     u[0] = 0.5
     x = BOUNDS.xl + u * SPAN
     best = np.abs(toy_linear(x[None, :], BASE.j_grid(41)) / 0.3 - 1).max() * 100
-    assert res["deviation_pct"]["max_abs"] <= best * 1.02
+    assert res.deviation_pct.max_abs <= best * 1.02
     assert np.isfinite(
-        toy_limited(np.array([list(res["operating_point"].values())]), BASE.j_grid(41))
+        toy_limited(np.array([res.sections[0].point.vector()]), BASE.j_grid(41))
     ).all()
 
 
@@ -109,8 +113,8 @@ def test_regular_infeasible_when_nothing_is_defined():
         return np.full((len(X), len(j)), np.nan)
 
     res = solve_regular(BASE, never, BOUNDS, "PSO", **dict(FAST, n_gen=3))
-    assert res["status"] == "infeasible"
-    assert "limiting current" in res["message"]
+    assert res.status == "infeasible"
+    assert "limiting current" in res.message
 
 
 # --- toy 2: every curve holds the band over at most a fixed width ------------------------
@@ -139,37 +143,37 @@ toy_window = make_toy_window(WINDOW)
 
 
 def _check_schedule(res, scenario, voltage_fn, n_points):
-    sections = res["sections"]
-    assert sections[0]["j_start_A_cm2"] == pytest.approx(scenario.j_min_A_cm2)
-    assert sections[-1]["j_end_A_cm2"] == pytest.approx(scenario.j_max_A_cm2)
+    sections = res.sections
+    assert sections[0].j_start_A_cm2 == pytest.approx(scenario.j_min_A_cm2)
+    assert sections[-1].j_end_A_cm2 == pytest.approx(scenario.j_max_A_cm2)
     for a, b in itertools.pairwise(sections):
-        assert b["j_start_A_cm2"] == a["j_end_A_cm2"]  # no gap, no overlap
+        assert b.j_start_A_cm2 == a.j_end_A_cm2  # no gap, no overlap
     j = scenario.j_grid(n_points)
     for sec in sections:
-        assert sec["j_end_A_cm2"] > sec["j_start_A_cm2"]
-        mask = (j >= sec["j_start_A_cm2"] - 1e-12) & (j <= sec["j_end_A_cm2"] + 1e-12)
-        x = np.array([list(sec["operating_point"].values())])
+        assert sec.j_end_A_cm2 > sec.j_start_A_cm2
+        mask = (j >= sec.j_start_A_cm2 - 1e-12) & (j <= sec.j_end_A_cm2 + 1e-12)
+        x = sec.point.vector()[None, :]
         dev = np.abs(voltage_fn(x, j[mask])[0] / scenario.V_set_V - 1) * 100
         assert np.all(dev <= scenario.band_pct + 1e-9)  # on every grid point, not only ends
-        V_ends = voltage_fn(x, [sec["j_start_A_cm2"], sec["j_end_A_cm2"]])[0]
-        assert [sec["V_start_V"], sec["V_end_V"]] == pytest.approx(V_ends)
-    assert res["n_adjustments"] == len(sections) - 1
-    assert res["deviation_pct"]["max_abs"] <= scenario.band_pct + 1e-9
+        V_ends = voltage_fn(x, [sec.j_start_A_cm2, sec.j_end_A_cm2])[0]
+        assert [sec.V_start_V, sec.V_end_V] == pytest.approx(V_ends)
+    assert res.n_adjustments == len(sections) - 1
+    assert res.deviation_pct.max_abs <= scenario.band_pct + 1e-9
 
 
 @pytest.mark.parametrize("algorithm", ["GA", "PSO"])
 def test_adaptive_covers_range_in_band_with_minimal_sections(algorithm):
     opts = dict(FAST, j_grid_points=81)
     res = solve_adaptive(BASE, toy_window, BOUNDS, algorithm, **opts, w1=1.0, w2=0.01)
-    assert res["status"] == "ok" and res["infeasible_at_j_A_cm2"] is None
+    assert res.status == "ok" and res.infeasible_at_j_A_cm2 is None
     _check_schedule(res, BASE, toy_window, 81)
     ref = reference_adaptive(
         BASE, toy_window, BOUNDS, j_grid_points=81, grid_points=21, w1=1, w2=0.01
     )
-    assert ref["status"] == "ok"
+    assert ref.status == "ok"
     _check_schedule(ref, BASE, toy_window, 81)
-    assert ref["n_adjustments"] == 2  # ceil(80 steps / 37 steps) - 1
-    assert res["n_adjustments"] == 2
+    assert ref.n_adjustments == 2  # ceil(80 steps / 37 steps) - 1
+    assert res.n_adjustments == 2
 
 
 def test_polished_reference_beats_a_coarse_candidate_grid():
@@ -178,11 +182,11 @@ def test_polished_reference_beats_a_coarse_candidate_grid():
     toy = make_toy_window(0.0149)
     opts = dict(j_grid_points=81, grid_points=11, w1=1.0, w2=0.01)
     ref = reference_adaptive(BASE, toy, BOUNDS, **opts)
-    assert ref["grid_exact"]["n_adjustments"] > 2
-    assert ref["status"] == "ok" and ref["n_adjustments"] == 2
+    assert ref.search["grid_exact"]["n_adjustments"] > 2
+    assert ref.status == "ok" and ref.n_adjustments == 2
     _check_schedule(ref, BASE, toy, 81)
     coarse = reference_adaptive(BASE, toy, BOUNDS, **opts, polish=False)
-    assert coarse["n_adjustments"] == ref["grid_exact"]["n_adjustments"]
+    assert coarse.n_adjustments == ref.search["grid_exact"]["n_adjustments"]
 
 
 def test_band_is_checked_inside_the_section_not_only_at_its_ends():
@@ -211,18 +215,18 @@ def toy_sagging(X, j):
 def test_infeasible_scenario_gives_infeasible_result():
     scenario = Scenario("sag", 0.30, 0.02, 0.06, 5.0)
     res = solve_adaptive(scenario, toy_sagging, BOUNDS, "GA", **FAST, w1=1.0, w2=0.01)
-    assert res["status"] == "infeasible"
+    assert res.status == "infeasible"
     j = scenario.j_grid(FAST["j_grid_points"])
     # the band fails just past 0.05 A/cm2: the first grid point beyond it is 0.051
-    assert res["infeasible_at_j_A_cm2"] == pytest.approx(0.051)
-    assert res["infeasible_at_j_A_cm2"] in j
-    assert "cannot be met at j = 0.05" in res["message"]
-    assert res["sections"] and res["sections"][-1]["j_end_A_cm2"] < res["infeasible_at_j_A_cm2"]
+    assert res.infeasible_at_j_A_cm2 == pytest.approx(0.051)
+    assert res.infeasible_at_j_A_cm2 in j
+    assert "cannot be met at j = 0.05" in res.message
+    assert res.sections and res.sections[-1].j_end_A_cm2 < res.infeasible_at_j_A_cm2
     ref = reference_adaptive(
         scenario, toy_sagging, BOUNDS, j_grid_points=41, grid_points=5, w1=1, w2=0.01
     )
-    assert ref["status"] == "infeasible"
-    assert ref["infeasible_at_j_A_cm2"] == pytest.approx(res["infeasible_at_j_A_cm2"])
+    assert ref.status == "infeasible"
+    assert ref.infeasible_at_j_A_cm2 == pytest.approx(res.infeasible_at_j_A_cm2)
     cert = certify(
         {},
         {"GA": res},
@@ -235,9 +239,9 @@ def test_infeasible_scenario_gives_infeasible_result():
 def test_infeasible_at_j_min_itself():
     scenario = Scenario("high", 2.0, 0.02, 0.06, 5.0)  # V_set far above every curve
     res = solve_adaptive(scenario, toy_sagging, BOUNDS, "PSO", **dict(FAST, n_gen=5), w1=1, w2=0.01)
-    assert res["status"] == "infeasible"
-    assert res["infeasible_at_j_A_cm2"] == pytest.approx(0.02)
-    assert res["sections"] == [] and res["n_adjustments"] == 0
+    assert res.status == "infeasible"
+    assert res.infeasible_at_j_A_cm2 == pytest.approx(0.02)
+    assert res.sections == () and res.n_adjustments == 0
 
 
 @pytest.mark.parametrize("strategy", ["regular", "adaptive"])
@@ -248,7 +252,7 @@ def test_same_seed_same_strategy(strategy):
             res = solve_regular(BASE, toy_linear, BOUNDS, "GA", **opts)
         else:
             res = solve_adaptive(BASE, toy_window, BOUNDS, "PSO", **opts, w1=1, w2=0.01)
-        return json.dumps(res, sort_keys=True)
+        return json.dumps(res.to_json(), sort_keys=True)
 
     assert once(7) == once(7)
     assert once(7) != once(8)
@@ -300,17 +304,33 @@ def test_run_ends():
     assert run_ends(b).tolist() == [[1, 1, 1, 5, 5, 5], [-1, 3, 3, 3, 3, 4]]
 
 
+def _dev(max_abs):
+    return Deviation(-max_abs, max_abs, max_abs)
+
+
+def _split_first_section(strategy):
+    """The same schedule with its first section cut in two (one adjustment more)."""
+    first, *rest = strategy.sections
+    mid = 0.5 * (first.j_start_A_cm2 + first.j_end_A_cm2)
+    halves = (
+        dataclasses.replace(first, j_end_A_cm2=mid),
+        dataclasses.replace(first, j_start_A_cm2=mid),
+    )
+    return dataclasses.replace(strategy, sections=(*halves, *rest))
+
+
 def test_reference_regular_finds_known_optimum_and_certifies():
     ref = reference_regular(BASE, toy_linear, BOUNDS, j_grid_points=41, grid_points=6)
-    assert ref["status"] == "ok"
-    assert ref["deviation_pct"]["max_abs"] == pytest.approx(F_STAR, rel=1e-4)
-    assert ref["grid_best_max_abs_pct"] > ref["deviation_pct"]["max_abs"]  # polishing helped
-    ga = {"deviation_pct": {"max_abs": F_STAR * 1.005}}
-    pso = {"deviation_pct": {"max_abs": F_STAR * 1.02}}
+    assert ref.status == "ok"
+    assert ref.deviation_pct.max_abs == pytest.approx(F_STAR, rel=1e-4)
+    assert ref.search["grid_best_max_abs_pct"] > ref.deviation_pct.max_abs  # polishing helped
+    ga = dataclasses.replace(ref, algorithm="GA", deviation_pct=_dev(F_STAR * 1.005))
+    pso = dataclasses.replace(ref, algorithm="PSO", deviation_pct=_dev(F_STAR * 1.02))
     ada = reference_adaptive(
         BASE, toy_window, BOUNDS, j_grid_points=81, grid_points=11, w1=1, w2=0.01
     )
-    more = dict(ada, n_adjustments=ada["n_adjustments"] + 1)
+    more = _split_first_section(ada)
+    assert more.n_adjustments == ada.n_adjustments + 1
     cert = certify({"GA": ga, "PSO": pso}, {"GA": ada, "PSO": more}, ref, ada)
     assert cert["algorithms"]["GA"]["regular"]["gap_rel"] == pytest.approx(0.005, rel=1e-3)
     assert cert["algorithms"]["GA"]["regular"]["within_tolerance"]
@@ -326,16 +346,18 @@ def test_reference_regular_finds_known_optimum_and_certifies():
 def test_curves_and_plant_check():
     reg = solve_regular(BASE, toy_linear, BOUNDS, "GA", **dict(FAST, n_gen=10))
     ada = solve_adaptive(BASE, toy_window, BOUNDS, "GA", **dict(FAST, n_gen=20), w1=1, w2=0.01)
-    cases = {"case_1": {"T_K": 323.0, "C_M_mol_L": 0.25, "F_M_ccm": 4.0, "F_A_sccm": 81.2}}
+    cases = check_cases(
+        {"case_1": {"T_K": 323.0, "C_M_mol_L": 0.25, "F_M_ccm": 4.0, "F_A_sccm": 81.2}}
+    )
     curves = strategy_curves([ada, reg], cases, BASE, toy_window, 41)
     assert tuple(curves.columns) == CURVE_COLUMNS
     assert set(curves["strategy"]) == {"regular", "adaptive", "case_1"}
     assert set(curves.loc[curves["strategy"] == "case_1", "algorithm"]) == {"none"}
     adaptive = curves[curves["strategy"] == "adaptive"]
-    assert adaptive["section"].nunique() == len(ada["sections"])
+    assert adaptive["section"].nunique() == len(ada.sections)
     # every grid point is on the curve; switch points appear in both neighbouring sections
     assert np.allclose(np.unique(adaptive["j_A_cm2"]), BASE.j_grid(41))
-    assert len(adaptive) == 41 + len(ada["sections"]) - 1
+    assert len(adaptive) == 41 + len(ada.sections) - 1
     dev = (adaptive["V_V"] / 0.3 - 1) * 100
     assert np.allclose(adaptive["deviation_pct"], dev)
 
@@ -354,11 +376,11 @@ def test_curves_and_plant_check():
         int(
             np.sum(
                 (j41 > 0.055)
-                & (j41 >= s["j_start_A_cm2"] - 1e-12)
-                & (j41 <= s["j_end_A_cm2"] + 1e-12)
+                & (j41 >= s.j_start_A_cm2 - 1e-12)
+                & (j41 <= s.j_end_A_cm2 + 1e-12)
             )
         )
-        for s in ada["sections"]
+        for s in ada.sections
     )
     assert summary.loc["adaptive", "plant_limited_points"] == limited_points
     assert summary.loc["adaptive", "rms_mismatch_V"] == pytest.approx(0.006)
@@ -384,7 +406,7 @@ def test_bench_plant_adapter_matches_the_bench():
 
 def test_bad_inputs_name_the_key_or_file(tmp_path):
     from dmfcflow.strategy import StrategyError
-    from dmfcflow.strategy.io import check_cases, load_coefficients, load_strategy
+    from dmfcflow.strategy.io import load_coefficients
 
     with pytest.raises(StrategyError, match=r"scenarios\.s1: missing key\(s\) band_pct"):
         Scenario.from_mapping("s1", {"V_set_V": 0.3, "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06})
@@ -408,7 +430,7 @@ def test_bad_inputs_name_the_key_or_file(tmp_path):
     strategy = tmp_path / "regular_GA.json"
     strategy.write_text(json.dumps({"strategy": "regular", "scenario": "x", "algorithm": "GA"}))
     with pytest.raises(StrategyError, match=r"regular_GA.json: missing key\(s\) status"):
-        load_strategy(strategy)
+        Strategy.from_json(strategy)
     with pytest.raises(ValueError, match="unknown algorithm 'SA'"):
         solve_regular(BASE, toy_linear, BOUNDS, "SA", **FAST)
 
@@ -418,12 +440,12 @@ def test_restarts_rerun_infeasible_runs_with_new_seeds():
     opts = dict(FAST, n_gen=3)
     once = solve_adaptive(scenario, toy_sagging, BOUNDS, "GA", **opts, w1=1, w2=0.01)
     thrice = solve_adaptive(scenario, toy_sagging, BOUNDS, "GA", **opts, w1=1, w2=0.01, restarts=2)
-    assert thrice["status"] == "infeasible"
-    assert thrice["n_evaluations"] == 3 * once["n_evaluations"]
-    assert sorted({row["attempt"] for row in thrice["history"]}) == [0, 1, 2]
+    assert thrice.status == "infeasible"
+    assert thrice.n_evaluations == 3 * once.n_evaluations
+    assert sorted({row["attempt"] for row in thrice.history}) == [0, 1, 2]
     # a feasible run is not restarted
     reg = solve_regular(BASE, toy_linear, BOUNDS, "GA", **opts, restarts=2)
-    assert {row["attempt"] for row in reg["history"]} == {0}
+    assert {row["attempt"] for row in reg.history} == {0}
 
 
 def test_design_margin_tightens_the_band_the_optimisers_hold():
@@ -435,15 +457,15 @@ def test_design_margin_tightens_the_band_the_optimisers_hold():
     assert margined.design_band_pct == 15.0 and margined.band == pytest.approx(0.15)
     opts = dict(FAST, j_grid_points=81)
     plain = reference_adaptive(BASE, toy, BOUNDS, j_grid_points=81, grid_points=21, w1=1, w2=0.01)
-    assert plain["n_adjustments"] == 1
+    assert plain.n_adjustments == 1
     res = solve_adaptive(margined, toy, BOUNDS, "GA", **opts, w1=1.0, w2=0.01)
-    assert res["status"] == "ok"
-    assert res["band_pct"] == 20.0 and res["margin_pct"] == 5.0
+    assert res.status == "ok"
+    assert res.scenario.band_pct == 20.0 and res.robustness["margin_pct"] == 5.0
     tight = Scenario("toy", 0.30, 0.02, 0.06, band_pct=15.0)
     _check_schedule(res, tight, toy, 81)  # within +-15 % on every grid point
     ref = reference_adaptive(margined, toy, BOUNDS, j_grid_points=81, grid_points=21, w1=1, w2=0.01)
     _check_schedule(ref, tight, toy, 81)
-    assert ref["n_adjustments"] == 2 and res["n_adjustments"] == 2  # ceil(80 / 31) - 1
+    assert ref.n_adjustments == 2 and res.n_adjustments == 2  # ceil(80 / 31) - 1
     from dmfcflow.strategy import StrategyError
 
     with pytest.raises(StrategyError, match="margin_pct"):

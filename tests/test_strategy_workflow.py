@@ -25,6 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = """\
 from snakemake.utils import validate
 
+from dmfcflow.strategy.types import KINDS
+
 
 configfile: "config/config.yaml"
 
@@ -38,6 +40,7 @@ include: "workflow/rules/common.smk"
 wildcard_constraints:
     scenario="|".join(SCENARIOS),
     algorithm="|".join(ALGORITHMS),
+    kind="|".join(KINDS),
 
 
 rule all:
@@ -162,11 +165,11 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
     assert rules == sorted(
         [
             "all",
-            "strategy_adaptive",
             "strategy_certify",
             "strategy_curves",
             "strategy_plant_check",
-            "strategy_regular",
+            "strategy_solve",
+            "strategy_solve",
             "strategy_summary",
         ]
     )

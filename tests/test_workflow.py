@@ -216,8 +216,7 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
         "all",
     }
     per_scenario = {
-        "strategy_regular",
-        "strategy_adaptive",
+        "strategy_solve",
         "strategy_certify",
         "strategy_curves",
         "strategy_plant_check",

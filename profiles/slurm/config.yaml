@@ -20,9 +20,7 @@ set-resources:
   fit_model:
     runtime: 30
     mem_mb: 4000
-  strategy_regular:
-    runtime: 30
-  strategy_adaptive:
+  strategy_solve:
     runtime: 30
   strategy_certify:
     runtime: 30

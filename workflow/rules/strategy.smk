@@ -6,48 +6,28 @@
 STRATEGY_DIR = "results/strategy/{scenario}"
 
 
-rule strategy_regular:
+rule strategy_solve:
     input:
         coefficients=ACTIVE_COEFFICIENTS,
     output:
-        f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
+        f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
     log:
-        "logs/strategy/{scenario}/regular_{algorithm}.log",
+        "logs/strategy/{scenario}/{kind}_{algorithm}.log",
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        seed=config["optimisation"]["seed"],
-        pop_size=config["optimisation"]["pop_size"],
-        n_gen=config["optimisation"]["n_gen"],
-        j_grid_points=config["optimisation"]["j_grid_points"],
-        restarts=config["optimisation"]["restarts"],
+        optimisation={
+            k: config["optimisation"][k]
+            for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts")
+        },
+        # the eq. 2 weights reach the adaptive jobs only, so editing them reruns no regular solve
+        weights=lambda w: (
+            {k: config["optimisation"][k] for k in ("w1", "w2")} if w.kind == "adaptive" else {}
+        ),
         scenario=lambda w: config["scenarios"][w.scenario],
         bounds=config["bounds"],
     script:
-        "../scripts/strategy_regular.py"
-
-
-rule strategy_adaptive:
-    input:
-        coefficients=ACTIVE_COEFFICIENTS,
-    output:
-        f"{STRATEGY_DIR}/adaptive_{{algorithm}}.json",
-    log:
-        "logs/strategy/{scenario}/adaptive_{algorithm}.log",
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        seed=config["optimisation"]["seed"],
-        pop_size=config["optimisation"]["pop_size"],
-        n_gen=config["optimisation"]["n_gen"],
-        j_grid_points=config["optimisation"]["j_grid_points"],
-        w1=config["optimisation"]["w1"],
-        w2=config["optimisation"]["w2"],
-        restarts=config["optimisation"]["restarts"],
-        scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
-    script:
-        "../scripts/strategy_adaptive.py"
+        "../scripts/strategy_solve.py"
 
 
 rule strategy_certify:
@@ -87,7 +67,7 @@ rule strategy_curves:
         strategies=lambda w: expand(
             f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
             scenario=w.scenario,
-            strategy=["regular", "adaptive"],
+            strategy=KINDS,
             algorithm=ALGORITHMS,
         ),
     output:
@@ -124,7 +104,7 @@ rule strategy_plant_check:
         strategies=lambda w: expand(
             f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
             scenario=w.scenario,
-            strategy=["regular", "adaptive"],
+            strategy=KINDS,
             algorithm=ALGORITHMS,
         ),
     output:
@@ -149,7 +129,7 @@ rule strategy_summary:
         strategies=expand(
             "results/strategy/{scenario}/{strategy}_{algorithm}.json",
             scenario=SCENARIOS,
-            strategy=["regular", "adaptive"],
+            strategy=KINDS,
             algorithm=ALGORITHMS,
         ),
         certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),

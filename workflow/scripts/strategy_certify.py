@@ -1,22 +1,28 @@
 """Reference search (grid + scipy polish; greedy covering), GA/PSO gaps -> certification.json."""
 
 from dmfcflow.strategy import (
+    Strategy,
     certify,
     model_voltage_fn,
     reference_adaptive,
     reference_regular,
 )
-from dmfcflow.strategy.io import load_coefficients, load_strategy, scenario_and_bounds
+from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
 from dmfcflow.workflow_support import run, write_json
 
 
 def main(snakemake):
     p = snakemake.params
     scenario, bounds = scenario_and_bounds(snakemake.wildcards.scenario, p.scenario, p.bounds)
-    voltage_fn = model_voltage_fn(load_coefficients(snakemake.input.coefficients))
-    regular = {s["algorithm"]: s for s in map(load_strategy, snakemake.input.regular)}
-    adaptive = {s["algorithm"]: s for s in map(load_strategy, snakemake.input.adaptive)}
-    grid = dict(j_grid_points=p.j_grid_points, grid_points=p.reference_grid_points)
+    coefficients = load_coefficients(snakemake.input.coefficients)
+    voltage_fn = model_voltage_fn(coefficients)
+    regular = {s.algorithm: s for s in map(Strategy.from_json, snakemake.input.regular)}
+    adaptive = {s.algorithm: s for s in map(Strategy.from_json, snakemake.input.adaptive)}
+    grid = dict(
+        j_grid_points=p.j_grid_points,
+        grid_points=p.reference_grid_points,
+        coefficients_sha256=coefficients_digest(coefficients),
+    )
     ref_regular = reference_regular(scenario, voltage_fn, bounds, **grid)
     ref_adaptive = reference_adaptive(scenario, voltage_fn, bounds, **grid, w1=p.w1, w2=p.w2)
     result = certify(regular, adaptive, ref_regular, ref_adaptive, p.tolerance_rel)

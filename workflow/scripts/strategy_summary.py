@@ -5,9 +5,8 @@ import json
 import pandas as pd
 
 from dmfcflow.report.plotting import savefig
-from dmfcflow.strategy import Scenario
+from dmfcflow.strategy import Scenario, Strategy
 from dmfcflow.strategy.figures import scenarios_figure
-from dmfcflow.strategy.io import load_strategy
 from dmfcflow.strategy.summary import scenario_summary
 from dmfcflow.workflow_support import run, write_csv
 
@@ -15,14 +14,14 @@ from dmfcflow.workflow_support import run, write_csv
 def main(snakemake):
     p = snakemake.params
     inp = snakemake.input
-    strategies = [load_strategy(f) for f in inp.strategies]
+    strategies = [Strategy.from_json(f) for f in inp.strategies]
     rows, curves, scenarios = [], {}, {}
     for name, cert, plant, curve in zip(
         p.scenario_names, inp.certification, inp.plant, inp.curves, strict=True
     ):
         scenario = Scenario.from_mapping(name, p.scenarios[name])
         scenarios[name] = scenario
-        own = [s for s in strategies if s["scenario"] == name]
+        own = [s for s in strategies if s.scenario.name == name]
         with open(cert) as fh:
             certification = json.load(fh)
         rows.append(scenario_summary(scenario, own, certification, pd.read_csv(plant)))

@@ -24,7 +24,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+from dmfcflow.model.quantities import OPERATING_POINT
+from dmfcflow.strategy.types import Strategy, section_tolerance
+
 POINT_COLUMNS = ("strategy", "algorithm", "status", "point", "order", "section", "j_A_cm2")
 MECHANISM_COLUMNS = (
     *POINT_COLUMNS,
@@ -54,116 +56,62 @@ PROFILE_COLUMNS = (
 )
 
 
-class StrategyFormatError(ValueError):
-    """A strategy document that lacks what the mechanism analysis needs."""
-
-
-def _operating_point(doc: dict, where: str) -> tuple[float, float, float, float] | None:
-    op = doc.get("operating_point")
-    if not isinstance(op, dict):
-        return None
-    try:
-        values = tuple(float(op[name]) for name in OPERATING_POINT)
-    except (KeyError, TypeError, ValueError) as err:
-        raise StrategyFormatError(
-            f"{where}: operating_point needs numeric {list(OPERATING_POINT)} ({err})"
-        ) from err
-    return values if all(np.isfinite(values)) else None
-
-
-def _number(doc: dict, key: str, where: str) -> float:
-    try:
-        return float(doc[key])
-    except (KeyError, TypeError, ValueError) as err:
-        raise StrategyFormatError(f"{where}: needs a numeric {key} ({err!r})") from err
-
-
-def _row(strategy, algorithm, status, point, order, section, j, op):
+def _row(strategy: Strategy, algorithm, point, order, section, j) -> dict:
     return {
-        "strategy": strategy,
+        "strategy": strategy.kind,
         "algorithm": algorithm,
-        "status": status,
+        "status": strategy.status,
         "point": point,
         "order": order,
         "section": section,
         "j_A_cm2": float(j),
-        **dict(zip(OPERATING_POINT, op, strict=True)),
+        **strategy.sections[section].point.as_dict(),
     }
 
 
-def switch_current_densities(adaptive: dict, where: str = "adaptive strategy") -> list[float]:
-    """Current densities of the adjustments: j_start of every section after the first."""
-    sections = adaptive.get("sections") or []
-    return [
-        _number(sec, "j_start_A_cm2", f"{where} sections[{i}]")
-        for i, sec in enumerate(sections[1:], start=1)
-    ]
+def _strategy_rows(strategy: Strategy, algorithm: str, switches: list[float]) -> list[dict]:
+    """Rows of one strategy at j_min, at each switch current density and at j_max.
+
+    Where the strategy itself adjusts at a switch, two rows (``switch_k_before`` with the
+    section ending there, ``switch_k_after`` with the one starting there); elsewhere one
+    row ``switch_k`` with the section in force.
+    """
+    sections = strategy.sections
+    if not sections:
+        return []
+    starts = [s.j_start_A_cm2 for s in sections]
+    rows = [_row(strategy, algorithm, "j_min", 0, 0, starts[0])]
+    for k, j_s in enumerate(switches, start=1):
+        tol = section_tolerance(j_s)
+        here = [i for i in range(1, len(starts)) if abs(starts[i] - j_s) <= tol]
+        if here:
+            i = here[0]
+            rows.append(_row(strategy, algorithm, f"switch_{k}_before", 2 * k - 1, i - 1, j_s))
+            rows.append(_row(strategy, algorithm, f"switch_{k}_after", 2 * k, i, j_s))
+        else:
+            i = max(i for i in range(len(starts)) if starts[i] <= j_s + tol)
+            rows.append(_row(strategy, algorithm, f"switch_{k}", 2 * k - 1, i, j_s))
+    last = len(sections) - 1
+    order = 2 * len(switches) + 1
+    rows.append(_row(strategy, algorithm, "j_max", order, last, sections[-1].j_end_A_cm2))
+    return rows
 
 
-def evaluation_points(regular: dict, adaptive: dict, algorithm: str | None = None) -> pd.DataFrame:
+def evaluation_points(
+    regular: Strategy, adaptive: Strategy, algorithm: str | None = None
+) -> pd.DataFrame:
     """The operating points at which the bench is run (see module docstring).
 
-    ``regular`` and ``adaptive`` are the strategy JSON documents of one algorithm
-    (interface #5). A strategy without a usable operating point/sections contributes no
-    rows (its status says why).
+    ``regular`` and ``adaptive`` are the strategies of one algorithm; both are evaluated
+    at the adaptive one's switch current densities. A strategy without sections (an
+    infeasible one) contributes no rows (its status says why).
     """
-    algorithm = algorithm or adaptive.get("algorithm") or regular.get("algorithm") or "none"
-    rows = []
-    sections = adaptive.get("sections") or []
-    where_a = f"adaptive_{algorithm}.json"
-    ops = []
-    for i, sec in enumerate(sections):
-        op = _operating_point(sec, f"{where_a} sections[{i}]")
-        if op is None:
-            raise StrategyFormatError(f"{where_a}: sections[{i}] has no usable operating_point")
-        ops.append(op)
-    switches = switch_current_densities(adaptive, where_a)
-    op_r = _operating_point(regular, f"regular_{algorithm}.json")
-    if op_r is not None:
-        status_r = str(regular.get("status", "ok"))
-        j_lo = float(regular.get("j_min_A_cm2", adaptive.get("j_min_A_cm2", np.nan)))
-        j_hi = float(regular.get("j_max_A_cm2", adaptive.get("j_max_A_cm2", np.nan)))
-        rows.append(_row("regular", algorithm, status_r, "j_min", 0, 0, j_lo, op_r))
-        for k, j_s in enumerate(switches, start=1):
-            rows.append(
-                _row("regular", algorithm, status_r, f"switch_{k}", 2 * k - 1, 0, j_s, op_r)
-            )
-        rows.append(
-            _row("regular", algorithm, status_r, "j_max", 2 * len(switches) + 1, 0, j_hi, op_r)
-        )
-    status_a = str(adaptive.get("status", "ok"))
-    if sections:
-        j_lo = _number(sections[0], "j_start_A_cm2", f"{where_a} sections[0]")
-        j_hi = _number(sections[-1], "j_end_A_cm2", f"{where_a} sections[{len(ops) - 1}]")
-        rows.append(_row("adaptive", algorithm, status_a, "j_min", 0, 0, j_lo, ops[0]))
-        for k, j_s in enumerate(switches, start=1):
-            rows.append(
-                _row(
-                    "adaptive",
-                    algorithm,
-                    status_a,
-                    f"switch_{k}_before",
-                    2 * k - 1,
-                    k - 1,
-                    j_s,
-                    ops[k - 1],
-                )
-            )
-            rows.append(
-                _row("adaptive", algorithm, status_a, f"switch_{k}_after", 2 * k, k, j_s, ops[k])
-            )
-        rows.append(
-            _row(
-                "adaptive",
-                algorithm,
-                status_a,
-                "j_max",
-                2 * len(switches) + 1,
-                len(ops) - 1,
-                j_hi,
-                ops[-1],
-            )
-        )
+    algorithm = algorithm or adaptive.algorithm
+    switches = adaptive.switch_points_A_cm2
+    rows = [
+        *_strategy_rows(regular, algorithm, switches),
+        *_strategy_rows(adaptive, algorithm, switches),
+    ]
     return pd.DataFrame(rows, columns=[*POINT_COLUMNS, *OPERATING_POINT])
 
 
@@ -234,7 +182,9 @@ def evaluate_points(points: pd.DataFrame, simulate, **simulate_kwargs):
     )
 
 
-def mechanism_analysis(strategies: list[tuple[dict, dict]], simulate, **simulate_kwargs):
+def mechanism_analysis(
+    strategies: list[tuple[Strategy, Strategy]], simulate, **simulate_kwargs
+):
     """Points and bench results for several (regular, adaptive) pairs, e.g. one per algorithm."""
     frames = [evaluation_points(reg, ada) for reg, ada in strategies]
     frames = [f for f in frames if not f.empty]
@@ -250,9 +200,9 @@ def _location(point: str) -> str:
     return point.removesuffix("_before").removesuffix("_after")
 
 
-def plot_mechanism(table: pd.DataFrame, path, title: str = "") -> None:
+def plot_mechanism(table: pd.DataFrame, title: str = ""):
     """Mean and standard deviation of the interface concentration vs j (paper Fig. 6)."""
-    from dmfcflow.report.plotting import plt, savefig
+    from dmfcflow.report.plotting import plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     colours = {"regular": "C0", "adaptive": "C1"}
@@ -275,12 +225,12 @@ def plot_mechanism(table: pd.DataFrame, path, title: str = "") -> None:
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    savefig(fig, path)
+    return fig
 
 
-def plot_profiles(profiles: pd.DataFrame, path, title: str = "") -> None:
+def plot_profiles(profiles: pd.DataFrame, title: str = ""):
     """Interface concentration along the channel at every evaluation point (cf. Fig. 5)."""
-    from dmfcflow.report.plotting import plt, savefig
+    from dmfcflow.report.plotting import plt
 
     algorithms = list(dict.fromkeys(profiles["algorithm"])) or ["none"]
     locations = list(
@@ -332,4 +282,4 @@ def plot_profiles(profiles: pd.DataFrame, path, title: str = "") -> None:
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    savefig(fig, path)
+    return fig

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow import __version__
+from dmfcflow.strategy.types import Strategy
 
 OP_KEYS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 
@@ -43,42 +44,31 @@ def _plant_range(plant: pd.DataFrame, strategy: str, algorithm: str) -> dict:
     }
 
 
-def _strategy_entry(result: dict, plant: pd.DataFrame, efficiency: dict) -> dict:
-    strategy, algorithm = result["strategy"], result["algorithm"]
-    if strategy == "regular":
-        sections = [
-            {
-                "j_start_A_cm2": result["j_min_A_cm2"],
-                "j_end_A_cm2": result["j_max_A_cm2"],
-                "operating_point": result.get("operating_point"),
-            }
-        ]
-        n_adjustments = 0
-    else:
-        sections = [
-            {k: s[k] for k in ("j_start_A_cm2", "j_end_A_cm2", "operating_point")}
-            for s in result.get("sections", [])
-        ]
-        n_adjustments = result.get("n_adjustments")
-    eta = efficiency.get((strategy, algorithm), {})
+def _strategy_entry(result: Strategy, plant: pd.DataFrame, efficiency: dict) -> dict:
+    """One strategy's block of a scenario summary (sections without their voltages)."""
+    key = (result.kind, result.algorithm)
+    eta = efficiency.get(key, {})
     return {
-        "status": result["status"],
-        "message": result.get("message", ""),
-        "within_band": result.get("within_band", result["status"] == "ok"),
-        "n_adjustments": n_adjustments,
-        "switch_points_A_cm2": [s["j_end_A_cm2"] for s in sections[:-1]],
-        "sections": sections,
-        "deviation_pct": {k: _num(result["deviation_pct"].get(k)) for k in ("min", "max")},
-        "plant_deviation_pct": _plant_range(plant, strategy, algorithm),
+        "status": result.status,
+        "message": result.message,
+        "within_band": result.within_band,
+        "n_adjustments": result.n_adjustments,
+        "switch_points_A_cm2": result.switch_points_A_cm2,
+        "sections": [
+            {k: v for k, v in s.to_json().items() if k not in ("V_start_V", "V_end_V")}
+            for s in result.sections
+        ],
+        "deviation_pct": {k: _num(getattr(result.deviation_pct, k)) for k in ("min", "max")},
+        "plant_deviation_pct": _plant_range(plant, *key),
         "mean_efficiency_pct": _num(100 * eta["mean_eta"]) if "mean_eta" in eta else None,
-        "infeasible_at_j_A_cm2": result.get("infeasible_at_j_A_cm2"),
+        "infeasible_at_j_A_cm2": result.infeasible_at_j_A_cm2,
     }
 
 
 def scenario_summary(
     name: str,
     spec: dict,
-    results: list[dict],
+    results: list[Strategy],
     certification: dict,
     plant: pd.DataFrame,
     efficiency: dict,
@@ -88,7 +78,7 @@ def scenario_summary(
     eff = {(s["strategy"], s["algorithm"]): s for s in efficiency["strategies"]}
     strategies: dict[str, dict] = {}
     for result in results:
-        strategies.setdefault(result["strategy"], {})[result["algorithm"]] = _strategy_entry(
+        strategies.setdefault(result.kind, {})[result.algorithm] = _strategy_entry(
             result, plant, eff
         )
     cases = {
@@ -288,15 +278,10 @@ def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
     """One scenario's block of summary.json from its artifacts: ``inputs`` has the
     attributes ``strategies`` (the four strategy JSONs), ``certification``, ``plant``,
     ``efficiency`` and ``mechanism`` (paths)."""
-    results = []
-    for path in inputs.strategies:
-        r = _json(path)
-        r.pop("history", None)
-        results.append(r)
     return scenario_summary(
         name,
         spec,
-        results,
+        [Strategy.from_json(path) for path in inputs.strategies],
         _json(inputs.certification),
         pd.read_csv(inputs.plant),
         _json(inputs.efficiency),

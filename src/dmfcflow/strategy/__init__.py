@@ -1,13 +1,16 @@
-"""Regular and adaptive operating strategies (paper §2.3, SPEC §5.6-5.7).
+"""Stage 6-7: regular and adaptive operating strategies (paper section 2.3, eq. 2).
 
+* :mod:`.types` -- the one :class:`Strategy` type (sections, each with one operating
+  point) and its JSON reader/writer
 * :mod:`.problems` -- pymoo problems over a vectorised ``voltage_fn(X, j)``
 * :mod:`.runner` -- GA / PSO runs, seeded, with convergence history
-* :mod:`.regular`, :mod:`.adaptive` -- the strategies as interface-#5 dicts
+* :mod:`.kinds` -- the solve entry point over the kind; :mod:`.regular`, :mod:`.adaptive`
 * :mod:`.reference` -- deterministic reference search and certification
 * :mod:`.curves`, :mod:`.plant`, :mod:`.figures` -- curves, bench check, figures
 """
 
 from dmfcflow.strategy.adaptive import solve_adaptive
+from dmfcflow.strategy.kinds import solve_strategy
 from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
@@ -19,15 +22,31 @@ from dmfcflow.strategy.problems import (
 from dmfcflow.strategy.reference import certify, reference_adaptive, reference_regular
 from dmfcflow.strategy.regular import solve_regular
 from dmfcflow.strategy.runner import ALGORITHM_NAMES, SolveResult, solve
+from dmfcflow.strategy.types import (
+    KINDS,
+    Deviation,
+    OperatingPoint,
+    Provenance,
+    Section,
+    Strategy,
+    StrategyFormatError,
+)
 
 __all__ = [
     "ALGORITHM_NAMES",
+    "KINDS",
     "DecisionBounds",
+    "Deviation",
+    "OperatingPoint",
+    "Provenance",
     "RegularProblem",
     "Scenario",
+    "Section",
     "SectionProblem",
     "SolveResult",
+    "Strategy",
     "StrategyError",
+    "StrategyFormatError",
     "certify",
     "model_voltage_fn",
     "reference_adaptive",
@@ -35,4 +54,5 @@ __all__ = [
     "solve",
     "solve_adaptive",
     "solve_regular",
+    "solve_strategy",
 ]

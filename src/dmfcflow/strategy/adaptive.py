@@ -1,4 +1,4 @@
-"""Adaptive strategy (paper eq. 2, SPEC §5.7): consecutive sections of [j_min, j_max].
+"""Adaptive strategy (paper eq. 2): consecutive sections of [j_min, j_max].
 
 Encoding (sequential, as the paper's text describes it): starting at j0 = j_min, one
 optimiser run per section solves :class:`~dmfcflow.strategy.problems.SectionProblem`
@@ -14,74 +14,49 @@ from __future__ import annotations
 
 import numpy as np
 
-from dmfcflow.strategy.problems import (
-    DecisionBounds,
-    Scenario,
-    SectionProblem,
-    VoltageFn,
-    deviation_summary,
-    operating_point_dict,
-    operating_point_vector,
-    relative_deviation,
-)
-from dmfcflow.strategy.regular import strategy_header
+from dmfcflow.strategy.problems import DecisionBounds, Scenario, SectionProblem, VoltageFn
+from dmfcflow.strategy.regular import schedule_deviation, section_record
 from dmfcflow.strategy.runner import solve
+from dmfcflow.strategy.types import Provenance, Section, Strategy
 
 
-def section_record(x, j_grid, i_start: int, i_end: int, voltage_fn: VoltageFn) -> dict:
-    """One schedule entry: bounds (A/cm2), operating point and voltages at the bounds (V)."""
-    V = np.asarray(voltage_fn(np.atleast_2d(x), j_grid[[i_start, i_end]]))[0]
-    return {
-        "j_start_A_cm2": float(j_grid[i_start]),
-        "j_end_A_cm2": float(j_grid[i_end]),
-        "operating_point": operating_point_dict(x),
-        "V_start_V": float(V[0]),
-        "V_end_V": float(V[1]),
-    }
-
-
-def schedule_deviation(sections: list[dict], scenario: Scenario, voltage_fn: VoltageFn, j_grid):
-    """Deviation range (%) of a schedule on the grid points of every section."""
-    devs = []
-    for sec in sections:
-        mask = (j_grid >= sec["j_start_A_cm2"] - 1e-12) & (j_grid <= sec["j_end_A_cm2"] + 1e-12)
-        x = operating_point_vector(sec["operating_point"])
-        V = np.asarray(voltage_fn(x[None, :], j_grid[mask]))[0]
-        devs.append(relative_deviation(V, scenario.V_set_V))
-    return deviation_summary(np.concatenate(devs) if devs else np.array([]))
-
-
-def assemble_adaptive(
-    out: dict,
-    sections: list[dict],
+def adaptive_strategy(
     scenario: Scenario,
+    algorithm: str,
+    sections: list[Section],
     voltage_fn: VoltageFn,
     j_grid,
     infeasible_at: float | None,
-) -> dict:
-    """Fill the adaptive strategy keys (interface #5) of ``out`` from a schedule."""
-    out.update(
-        sections=sections,
-        n_adjustments=max(len(sections) - 1, 0),
-        deviation_pct=schedule_deviation(sections, scenario, voltage_fn, j_grid),
-        infeasible_at_j_A_cm2=infeasible_at,
-        j_grid_points=int(j_grid.size),
-    )
+    **fields,
+) -> Strategy:
+    """The adaptive strategy of a schedule: deviation, status and message; ``fields``
+    fill the rest (provenance, history, search details)."""
     if infeasible_at is None:
-        out["status"] = "ok"
-        out["message"] = (
-            f"{len(sections)} section(s), {out['n_adjustments']} adjustment(s), within the "
-            f"+-{scenario.band_pct:g} % band on all {j_grid.size} grid points"
+        status = "ok"
+        message = (
+            f"{len(sections)} section(s), {max(len(sections) - 1, 0)} adjustment(s), within "
+            f"the +-{scenario.band_pct:g} % band on all {j_grid.size} grid points"
         )
     else:
-        covered = sections[-1]["j_end_A_cm2"] if sections else None
-        out["status"] = "infeasible"
-        out["message"] = (
+        covered = sections[-1].j_end_A_cm2 if sections else None
+        status = "infeasible"
+        message = (
             f"the +-{scenario.band_pct:g} % band around {scenario.V_set_V:g} V cannot be met at "
             f"j = {infeasible_at:.6g} A/cm2"
             + (f" (the schedule covers up to {covered:.6g} A/cm2)" if covered else "")
         )
-    return out
+    return Strategy(
+        scenario=scenario,
+        kind="adaptive",
+        algorithm=algorithm,
+        sections=tuple(sections),
+        status=status,
+        deviation_pct=schedule_deviation(sections, scenario, voltage_fn, j_grid),
+        message=message,
+        infeasible_at_j_A_cm2=infeasible_at,
+        j_grid_points=int(j_grid.size),
+        **fields,
+    )
 
 
 def solve_adaptive(
@@ -97,15 +72,16 @@ def solve_adaptive(
     w1: float,
     w2: float,
     restarts: int = 0,
-) -> dict:
-    """Solve the adaptive problem section by section with ``algorithm``; the JSON dict.
+    coefficients_sha256: str | None = None,
+) -> Strategy:
+    """Solve the adaptive problem section by section with ``algorithm``.
 
     A section whose run finds nothing feasible is restarted up to ``restarts`` times
     (new seeds) before the schedule is declared infeasible there.
     """
     j = scenario.j_grid(j_grid_points)
     m = j.size
-    sections: list[dict] = []
+    sections: list[Section] = []
     history: list[dict] = []
     n_eval = 0
     i0 = 0
@@ -124,9 +100,17 @@ def solve_adaptive(
         i_end = int(problem.end_index(z[4]))
         sections.append(section_record(z[:4], j, i0, i_end, voltage_fn))
         i0 = i_end
-    out = strategy_header(scenario, algorithm, "adaptive", seed)
-    out.update(n_evaluations=n_eval, history=history)
-    return assemble_adaptive(out, sections, scenario, voltage_fn, j, infeasible_at)
+    return adaptive_strategy(
+        scenario,
+        algorithm,
+        sections,
+        voltage_fn,
+        j,
+        infeasible_at,
+        provenance=Provenance(coefficients_sha256, seed),
+        n_evaluations=n_eval,
+        history=history,
+    )
 
 
 def _first_unreachable(problem: SectionProblem, z, i0: int) -> int:

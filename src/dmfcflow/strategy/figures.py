@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 
 import pandas as pd
 
 from dmfcflow.report import plotting  # noqa: F401  (shared style)
 from dmfcflow.report.plotting import COLORS, plt
 from dmfcflow.strategy.problems import Scenario
+from dmfcflow.strategy.types import Strategy
 
 
 def _band(ax, scenario: Scenario):
@@ -77,12 +78,12 @@ def scenarios_figure(
     return fig
 
 
-def convergence_figure(strategies: list[Mapping]):
+def convergence_figure(strategies: Iterable[Strategy]):
     """Best objective against evaluations: regular (left) and adaptive per section (right)."""
     fig, (left, right) = plt.subplots(1, 2, figsize=(8.0, 3.2))
     colors = {"GA": COLORS[0], "PSO": COLORS[1]}
-    for strat in sorted(strategies, key=lambda s: (s["strategy"], s["algorithm"])):
-        hist = pd.DataFrame(strat["history"])
+    for strat in sorted(strategies, key=lambda s: (s.kind, s.algorithm)):
+        hist = pd.DataFrame(strat.history)
         if hist.empty:
             continue
         if "section" not in hist:
@@ -90,9 +91,9 @@ def convergence_figure(strategies: list[Mapping]):
         # the run that produced the result: the last attempt of each section
         last = hist.groupby("section")["attempt"].transform("max")
         hist = hist[(hist["attempt"] == last) & (hist["cv_best"] <= 0)]
-        color = colors.get(strat["algorithm"], COLORS[2])
-        if strat["strategy"] == "regular":
-            left.plot(hist["n_evaluations"], hist["f_best"], color=color, label=strat["algorithm"])
+        color = colors.get(strat.algorithm, COLORS[2])
+        if strat.kind == "regular":
+            left.plot(hist["n_evaluations"], hist["f_best"], color=color, label=strat.algorithm)
         else:
             for k, (_, grp) in enumerate(hist.groupby("section", sort=True)):
                 right.plot(
@@ -100,7 +101,7 @@ def convergence_figure(strategies: list[Mapping]):
                     grp["f_best"],
                     color=color,
                     ls=["-", "--", ":", "-."][k % 4],
-                    label=f"{strat['algorithm']} section {k + 1}",
+                    label=f"{strat.algorithm} section {k + 1}",
                 )
     left.set_xlabel("evaluations")
     left.set_ylabel("largest |deviation| (%)")

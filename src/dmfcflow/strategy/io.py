@@ -1,18 +1,17 @@
-"""Reading the inputs of the strategy stage, with errors that name the file and key."""
+"""Reading the inputs of the strategy stage, with errors that name the file and key.
+
+Strategy documents themselves are read by :meth:`dmfcflow.strategy.types.Strategy.from_json`.
+"""
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Mapping
-from pathlib import Path
 
 from dmfcflow.model.parameters import ModelParameters, load_parameter_set
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, StrategyError
-
-STRATEGY_KEYS: dict[str, tuple[str, ...]] = {
-    "regular": ("scenario", "algorithm", "status", "operating_point", "deviation_pct"),
-    "adaptive": ("scenario", "algorithm", "status", "sections", "n_adjustments", "deviation_pct"),
-}
+from dmfcflow.strategy.types import OperatingPoint
 
 
 def load_coefficients(path) -> ModelParameters:
@@ -23,20 +22,10 @@ def load_coefficients(path) -> ModelParameters:
         raise StrategyError(f"{path}: cannot read the model coefficients: {err}") from err
 
 
-def load_strategy(path) -> dict:
-    """A strategy JSON written by this stage, checked for the interface-#5 keys."""
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as err:
-        raise StrategyError(f"{path}: not a readable strategy JSON: {err}") from err
-    kind = data.get("strategy")
-    if kind not in STRATEGY_KEYS:
-        raise StrategyError(f"{path}: key 'strategy' must be regular or adaptive, got {kind!r}")
-    missing = [k for k in STRATEGY_KEYS[kind] if k not in data]
-    if missing:
-        raise StrategyError(f"{path}: missing key(s) {', '.join(missing)}")
-    return data
+def coefficients_digest(p: ModelParameters) -> str:
+    """sha256 of the coefficient values (name -> value, exact floats): provenance of a strategy."""
+    text = json.dumps({name: float(v) for name, v in p.as_dict().items()}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def scenario_and_bounds(
@@ -46,14 +35,9 @@ def scenario_and_bounds(
     return Scenario.from_mapping(name, spec), DecisionBounds.from_mapping(bounds)
 
 
-def check_cases(cases: Mapping) -> dict:
-    """The reference_cases config section, each with the four operating-point keys."""
-    from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
-
-    out = {}
-    for name, op in cases.items():
-        missing = [c for c in OPERATING_POINT_COLUMNS if c not in op]
-        if missing:
-            raise StrategyError(f"reference_cases.{name}: missing {', '.join(missing)}")
-        out[str(name)] = {c: float(op[c]) for c in OPERATING_POINT_COLUMNS}
-    return out
+def check_cases(cases: Mapping) -> dict[str, OperatingPoint]:
+    """The reference_cases config section: name -> operating point (all four keys)."""
+    return {
+        str(name): OperatingPoint.from_mapping(op, f"reference_cases.{name}")
+        for name, op in cases.items()
+    }

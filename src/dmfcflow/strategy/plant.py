@@ -7,20 +7,19 @@ prediction (the model-plant mismatch).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 
 import numpy as np
 import pandas as pd
 
-from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
-from dmfcflow.strategy.curves import strategy_pieces
+from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.strategy.problems import (
     Scenario,
     VoltageFn,
     deviation_summary,
-    operating_point_vector,
     relative_deviation,
 )
+from dmfcflow.strategy.types import OperatingPoint, Strategy
 
 #: ``plant_fn(x (4,), j (k,)) -> (V_V (k,), limited (k,) bool)``
 PlantFn = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -30,7 +29,7 @@ PLANT_COLUMNS: tuple[str, ...] = (
     "algorithm",
     "section",
     "j_A_cm2",
-    *OPERATING_POINT_COLUMNS,
+    *OPERATING_POINT,
     "V_model_V",
     "V_plant_V",
     "deviation_model_pct",
@@ -61,8 +60,8 @@ def bench_plant(degradation_h: float = 0.0, params=None) -> PlantFn:
 
 
 def plant_check(
-    strategies: list[Mapping],
-    cases: Mapping[str, Mapping],
+    strategies: Iterable[Strategy],
+    cases: Mapping[str, OperatingPoint],
     scenario: Scenario,
     voltage_fn: VoltageFn,
     plant_fn: PlantFn,
@@ -71,11 +70,10 @@ def plant_check(
     """One row per strategy piece and grid current density: model vs plant (``plant_check.csv``)."""
     j_grid = scenario.j_grid(j_grid_points)
     items = [
-        (name, "none", [(0, operating_point_vector(cases[name]), j_grid)]) for name in sorted(cases)
+        (name, "none", [(0, cases[name].vector(), j_grid)]) for name in sorted(cases)
     ]
-    order = {"regular": 0, "adaptive": 1}
-    for strat in sorted(strategies, key=lambda s: (order[s["strategy"]], s["algorithm"])):
-        items.append((strat["strategy"], strat["algorithm"], strategy_pieces(strat, j_grid)))
+    for strat in sorted(strategies, key=lambda s: s.sort_key):
+        items.append((strat.kind, strat.algorithm, strat.pieces(j_grid)))
     frames = []
     for label, algorithm, pieces in items:
         for section, x, j in pieces:
@@ -86,7 +84,7 @@ def plant_check(
             frame = pd.DataFrame(
                 {"strategy": label, "algorithm": algorithm, "section": int(section), "j_A_cm2": j}
             )
-            for name, value in zip(OPERATING_POINT_COLUMNS, x, strict=True):
+            for name, value in zip(OPERATING_POINT, x, strict=True):
                 frame[name] = float(value)
             frame["V_model_V"] = V_model
             frame["V_plant_V"] = np.asarray(V_plant, dtype=float)

@@ -19,7 +19,8 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from dmfcflow.model.parameters import ModelParameters
-from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS, voltage_grid
+from dmfcflow.model.quantities import OPERATING_POINT
+from dmfcflow.model.semi_empirical import voltage_grid
 
 VoltageFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -129,9 +130,9 @@ class DecisionBounds:
         if xl.shape != (4,) or xu.shape != (4,):
             raise StrategyError(
                 "bounds: need one [low, high] pair for each of "
-                + ", ".join(OPERATING_POINT_COLUMNS)
+                + ", ".join(OPERATING_POINT)
             )
-        for name, lo, hi in zip(OPERATING_POINT_COLUMNS, xl, xu, strict=True):
+        for name, lo, hi in zip(OPERATING_POINT, xl, xu, strict=True):
             if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
                 raise StrategyError(f"bounds.{name}: need 0 < low < high, got [{lo}, {hi}]")
         object.__setattr__(self, "xl", xl)
@@ -140,27 +141,17 @@ class DecisionBounds:
     @classmethod
     def from_mapping(cls, bounds: Mapping) -> DecisionBounds:
         """From the config section ``bounds: {T_K: [lo, hi], ...}``."""
-        missing = [c for c in OPERATING_POINT_COLUMNS if c not in bounds]
+        missing = [c for c in OPERATING_POINT if c not in bounds]
         if missing:
             raise StrategyError(f"bounds: missing {', '.join(missing)}")
-        pairs = [tuple(bounds[c]) for c in OPERATING_POINT_COLUMNS]
-        for name, pair in zip(OPERATING_POINT_COLUMNS, pairs, strict=True):
+        pairs = [tuple(bounds[c]) for c in OPERATING_POINT]
+        for name, pair in zip(OPERATING_POINT, pairs, strict=True):
             if len(pair) != 2:
                 raise StrategyError(f"bounds.{name}: need [low, high], got {list(pair)}")
         return cls(np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
 
     def clip(self, X):
         return np.clip(X, self.xl, self.xu)
-
-
-def operating_point_dict(x) -> dict[str, float]:
-    """``{"T_K": .., "C_M_mol_L": .., "F_M_ccm": .., "F_A_sccm": ..}`` from a length-4 vector."""
-    return {name: float(v) for name, v in zip(OPERATING_POINT_COLUMNS, x, strict=True)}
-
-
-def operating_point_vector(op: Mapping) -> np.ndarray:
-    """Inverse of :func:`operating_point_dict`."""
-    return np.array([float(op[name]) for name in OPERATING_POINT_COLUMNS])
 
 
 def relative_deviation(V, V_set_V: float):

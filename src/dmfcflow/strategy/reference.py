@@ -12,19 +12,24 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy.optimize import minimize
 
-from dmfcflow.strategy.adaptive import assemble_adaptive, section_record
+from dmfcflow.strategy.adaptive import adaptive_strategy
 from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
     Scenario,
     VoltageFn,
-    deviation_summary,
-    operating_point_dict,
     relative_deviation,
 )
+from dmfcflow.strategy.regular import regular_strategy, section_record
+from dmfcflow.strategy.types import Deviation, Provenance, Strategy
+
+#: The ``algorithm`` of the reference strategies.
+REFERENCE = "reference"
 
 
 def candidate_grid(bounds: DecisionBounds, n_points: int) -> np.ndarray:
@@ -50,8 +55,13 @@ def reference_regular(
     j_grid_points: int,
     grid_points: int,
     n_polish: int = 5,
-) -> dict:
-    """Grid search + scipy polishing of the regular problem; a result dict."""
+    coefficients_sha256: str | None = None,
+) -> Strategy:
+    """Grid search + scipy polishing of the regular problem; the reference strategy.
+
+    ``search`` holds the grid size and the best grid candidate's deviation (%). With no
+    grid candidate defined over the whole range it is infeasible without a section.
+    """
     j = scenario.j_grid(j_grid_points)
     problem = RegularProblem(scenario, voltage_fn, bounds, j)
     X = candidate_grid(bounds, grid_points)
@@ -63,28 +73,36 @@ def reference_regular(
     worst = np.concatenate(worst)
     n_nan = np.concatenate(n_nan)
     feasible = n_nan == 0
-    out = {"grid_points_per_axis": int(grid_points), "n_candidates": int(len(X))}
+    search = {"grid_points_per_axis": int(grid_points), "n_candidates": int(len(X))}
+    provenance = Provenance(coefficients_sha256, None)
     if not np.any(feasible):
-        out.update(
+        return Strategy(
+            scenario=scenario,
+            kind="regular",
+            algorithm=REFERENCE,
+            sections=(),
             status="infeasible",
+            deviation_pct=Deviation.of([]),
             message="no grid candidate keeps the voltage defined over the whole range",
-            operating_point=None,
-            deviation_pct=deviation_summary([]),
+            provenance=provenance,
+            j_grid_points=int(j.size),
+            search=search,
         )
-        return out
     order = np.lexsort((np.arange(len(X)), worst))  # stable: ties by grid index
     starts = [X[i] for i in order[: int(n_polish)] if feasible[i]]
     grid_best = float(worst[order[0]])
     best_x, _ = polish_minimax(problem, bounds, starts)
-    dev = deviation_summary(relative_deviation(voltage_fn(best_x[None, :], j)[0], scenario.V_set_V))
-    out.update(
-        status="ok",
-        message=f"grid best {grid_best:.4f} %, polished {dev['max_abs']:.4f} %",
-        operating_point=operating_point_dict(best_x),
-        deviation_pct=dev,
-        grid_best_max_abs_pct=float(grid_best),
+    strategy = regular_strategy(
+        best_x,
+        scenario,
+        voltage_fn,
+        j,
+        REFERENCE,
+        provenance=provenance,
+        search={**search, "grid_best_max_abs_pct": grid_best},
     )
-    return out
+    message = f"grid best {grid_best:.4f} %, polished {strategy.deviation_pct.max_abs:.4f} %"
+    return dataclasses.replace(strategy, message=message)
 
 
 def polish_minimax(problem: RegularProblem, bounds: DecisionBounds, starts, slsqp: bool = True):
@@ -205,7 +223,8 @@ def reference_adaptive(
     w2: float,
     polish: bool = True,
     n_polish: int = 3,
-) -> dict:
+    coefficients_sha256: str | None = None,
+) -> Strategy:
     """Smallest number of sections: greedy covering on the current-density grid.
 
     ``grid_exact``: the exact minimum over the candidate grid (``grid_points**4``
@@ -231,23 +250,29 @@ def reference_adaptive(
         "n_sections": len(grid_sections),
         "n_adjustments": max(len(grid_sections) - 1, 0),
         "infeasible_at_j_A_cm2": None if grid_fail is None else float(j[grid_fail]),
-        "covered_to_j_A_cm2": grid_sections[-1]["j_end_A_cm2"] if grid_sections else None,
+        "covered_to_j_A_cm2": grid_sections[-1].j_end_A_cm2 if grid_sections else None,
     }
     if polish:
         sections, fail = _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish)
     else:
         sections, fail = grid_sections, grid_fail
-    out = {
-        "scenario": scenario.name,
-        "algorithm": "reference",
-        "strategy": "adaptive",
+    infeasible_at = None if fail is None else float(j[fail])
+    search = {
         "grid_points_per_axis": int(grid_points),
         "n_candidates": int(len(X)),
         "polished": bool(polish),
         "grid_exact": grid_exact,
     }
-    infeasible_at = None if fail is None else float(j[fail])
-    return assemble_adaptive(out, sections, scenario, voltage_fn, j, infeasible_at)
+    return adaptive_strategy(
+        scenario,
+        REFERENCE,
+        sections,
+        voltage_fn,
+        j,
+        infeasible_at,
+        provenance=Provenance(coefficients_sha256, None),
+        search=search,
+    )
 
 
 def _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish):
@@ -297,46 +322,31 @@ def _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish):
 
 
 def certify(
-    regular: dict[str, dict],
-    adaptive: dict[str, dict],
-    ref_regular: dict,
-    ref_adaptive: dict,
+    regular: dict[str, Strategy],
+    adaptive: dict[str, Strategy],
+    ref_regular: Strategy,
+    ref_adaptive: Strategy,
     tolerance_rel: float = 0.01,
 ) -> dict:
     """Gaps of each algorithm's strategies to the references, and whether targets are met.
 
-    ``regular`` / ``adaptive`` map algorithm name to its strategy dict. Regular target:
+    ``regular`` / ``adaptive`` map algorithm name to its strategy. Regular target:
     ``max_abs`` deviation within ``tolerance_rel`` (relative) of the reference. Adaptive
     target: no more adjustments than the reference's minimal count (when both are
     feasible), and feasible whenever the reference is.
     """
-    ref_dev = ref_regular["deviation_pct"]["max_abs"]
     algos = {}
     for name in sorted(set(regular) | set(adaptive)):
         entry: dict = {}
-        reg = regular.get(name)
-        if reg is not None:
-            dev = reg["deviation_pct"]["max_abs"]
-            gap = (
-                (dev - ref_dev) / ref_dev
-                if (ref_dev and np.isfinite(ref_dev) and dev is not None and np.isfinite(dev))
-                else float("nan")
-            )
-            entry["regular"] = {
-                "max_abs_pct": dev,
-                "reference_max_abs_pct": ref_dev,
-                "gap_rel": gap,
-                "gap_pct_points": dev - ref_dev if np.isfinite(gap) else float("nan"),
-                "within_tolerance": bool(np.isfinite(gap) and gap <= tolerance_rel),
-            }
-        ada = adaptive.get(name)
-        if ada is not None:
-            entry["adaptive"] = _adaptive_gap(ada, ref_adaptive)
+        if name in regular:
+            entry["regular"] = _regular_gap(regular[name], ref_regular, tolerance_rel)
+        if name in adaptive:
+            entry["adaptive"] = _adaptive_gap(adaptive[name], ref_adaptive)
         algos[name] = entry
     return {
-        "scenario": ref_adaptive["scenario"],
+        "scenario": ref_adaptive.scenario.name,
         "tolerance_rel": tolerance_rel,
-        "reference": {"regular": ref_regular, "adaptive": ref_adaptive},
+        "reference": {"regular": ref_regular.to_json(), "adaptive": ref_adaptive.to_json()},
         "algorithms": algos,
         "all_targets_met": bool(
             all(
@@ -348,11 +358,21 @@ def certify(
     }
 
 
-def _covered_to(strategy: dict) -> float | None:
-    return strategy["sections"][-1]["j_end_A_cm2"] if strategy["sections"] else None
+def _regular_gap(reg: Strategy, ref: Strategy, tolerance_rel: float) -> dict:
+    """Largest deviation of a regular strategy against the reference's (relative gap)."""
+    dev, ref_dev = reg.deviation_pct.max_abs, ref.deviation_pct.max_abs
+    finite = bool(ref_dev and np.isfinite(ref_dev) and np.isfinite(dev))
+    gap = (dev - ref_dev) / ref_dev if finite else float("nan")
+    return {
+        "max_abs_pct": dev,
+        "reference_max_abs_pct": ref_dev,
+        "gap_rel": gap,
+        "gap_pct_points": dev - ref_dev if np.isfinite(gap) else float("nan"),
+        "within_tolerance": bool(np.isfinite(gap) and gap <= tolerance_rel),
+    }
 
 
-def _adaptive_gap(ada: dict, ref: dict) -> dict:
+def _adaptive_gap(ada: Strategy, ref: Strategy) -> dict:
     """Adjustment count and coverage of one adaptive strategy against the reference.
 
     ``minimal`` is True when the strategy needs no more adjustments than the reference
@@ -360,23 +380,23 @@ def _adaptive_gap(ada: dict, ref: dict) -> dict:
     where the reference succeeds, and None when both are infeasible (no count to match;
     compare ``covered_to_j_A_cm2``).
     """
-    ok, ref_ok = ada["status"] == "ok", ref["status"] == "ok"
+    ok, ref_ok = ada.status == "ok", ref.status == "ok"
     if ok and ref_ok:
-        minimal = bool(ada["n_adjustments"] <= ref["n_adjustments"])
-        extra = int(ada["n_adjustments"] - ref["n_adjustments"])
+        minimal = bool(ada.n_adjustments <= ref.n_adjustments)
+        extra = int(ada.n_adjustments - ref.n_adjustments)
     else:
         minimal = True if ok else (False if ref_ok else None)
         extra = None
     return {
-        "status": ada["status"],
-        "n_adjustments": ada["n_adjustments"],
-        "reference_status": ref["status"],
-        "reference_n_adjustments": ref["n_adjustments"],
+        "status": ada.status,
+        "n_adjustments": ada.n_adjustments,
+        "reference_status": ref.status,
+        "reference_n_adjustments": ref.n_adjustments,
         "extra_adjustments": extra,
         "minimal": minimal,
-        "max_abs_pct": ada["deviation_pct"]["max_abs"],
-        "reference_max_abs_pct": ref["deviation_pct"]["max_abs"],
-        "covered_to_j_A_cm2": _covered_to(ada),
-        "reference_covered_to_j_A_cm2": _covered_to(ref),
-        "grid_exact_n_adjustments": ref.get("grid_exact", {}).get("n_adjustments"),
+        "max_abs_pct": ada.deviation_pct.max_abs,
+        "reference_max_abs_pct": ref.deviation_pct.max_abs,
+        "covered_to_j_A_cm2": ada.covered_to_j_A_cm2,
+        "reference_covered_to_j_A_cm2": ref.covered_to_j_A_cm2,
+        "grid_exact_n_adjustments": ref.search.get("grid_exact", {}).get("n_adjustments"),
     }

@@ -1,4 +1,4 @@
-"""Regular strategy: one operating point for the whole current-density range (SPEC §5.6)."""
+"""Regular strategy: one operating point for the whole current-density range (paper section 2.3)."""
 
 from __future__ import annotations
 
@@ -9,32 +9,66 @@ from dmfcflow.strategy.problems import (
     RegularProblem,
     Scenario,
     VoltageFn,
-    deviation_summary,
-    operating_point_dict,
     relative_deviation,
 )
 from dmfcflow.strategy.runner import solve
+from dmfcflow.strategy.types import (
+    Deviation,
+    OperatingPoint,
+    Provenance,
+    Section,
+    Strategy,
+    section_pieces,
+)
 
 
-def strategy_header(scenario: Scenario, algorithm: str, strategy: str, seed) -> dict:
-    """The keys every strategy JSON starts with (interface #5)."""
-    return {
-        "scenario": scenario.name,
-        "algorithm": algorithm,
-        "strategy": strategy,
-        "V_set_V": scenario.V_set_V,
-        "band_pct": scenario.band_pct,
-        "margin_pct": scenario.margin_pct,
-        "j_min_A_cm2": scenario.j_min_A_cm2,
-        "j_max_A_cm2": scenario.j_max_A_cm2,
-        "seed": seed,
-    }
+def section_record(x, j_grid, i_start: int, i_end: int, voltage_fn: VoltageFn) -> Section:
+    """The section [j[i_start], j[i_end]] (A/cm2) at operating point ``x``, with its end voltages (V)."""
+    V = np.asarray(voltage_fn(np.atleast_2d(x), j_grid[[i_start, i_end]]))[0]
+    return Section(
+        float(j_grid[i_start]),
+        float(j_grid[i_end]),
+        OperatingPoint.from_vector(x),
+        float(V[0]),
+        float(V[1]),
+    )
 
 
-def regular_deviation(x, scenario: Scenario, voltage_fn: VoltageFn, j_grid) -> dict:
-    """Deviation range (%) of operating point ``x`` over ``j_grid``."""
-    V = np.asarray(voltage_fn(np.atleast_2d(np.asarray(x, dtype=float)), j_grid))[0]
-    return deviation_summary(relative_deviation(V, scenario.V_set_V))
+def schedule_deviation(sections, scenario: Scenario, voltage_fn: VoltageFn, j_grid) -> Deviation:
+    """Deviation range (%) of a schedule on the grid points of every section."""
+    devs = [
+        relative_deviation(np.asarray(voltage_fn(x[None, :], j))[0], scenario.V_set_V)
+        for _, x, j in section_pieces(sections, j_grid)
+    ]
+    return Deviation.of(np.concatenate(devs) if devs else np.array([]))
+
+
+def regular_strategy(
+    x, scenario: Scenario, voltage_fn: VoltageFn, j_grid, algorithm: str, **fields
+) -> Strategy:
+    """The regular strategy at ``x`` over ``j_grid``: status ok, ``within_band`` from its
+    largest deviation (override with ``fields``, which also fill provenance etc.)."""
+    section = section_record(x, j_grid, 0, len(j_grid) - 1, voltage_fn)
+    dev = schedule_deviation([section], scenario, voltage_fn, j_grid)
+    within = bool(dev.max_abs <= scenario.band_pct)
+    defaults = dict(
+        status="ok",
+        within_band=within,
+        message=(
+            f"largest deviation {dev.max_abs:.2f} % "
+            + ("within" if within else "exceeds")
+            + f" the +-{scenario.band_pct:g} % band"
+        ),
+        j_grid_points=int(len(j_grid)),
+    )
+    return Strategy(
+        scenario=scenario,
+        kind="regular",
+        algorithm=algorithm,
+        sections=(section,),
+        deviation_pct=dev,
+        **{**defaults, **fields},
+    )
 
 
 def solve_regular(
@@ -48,8 +82,9 @@ def solve_regular(
     seed: int,
     j_grid_points: int,
     restarts: int = 0,
-) -> dict:
-    """Solve the regular problem with ``algorithm`` (GA|PSO); the strategy JSON as a dict.
+    coefficients_sha256: str | None = None,
+) -> Strategy:
+    """Solve the regular problem with ``algorithm`` (GA|PSO).
 
     An infeasible run is restarted up to ``restarts`` times (new seeds).
     ``status`` is "infeasible" only when no operating point found keeps the voltage
@@ -60,35 +95,19 @@ def solve_regular(
     problem = RegularProblem(scenario, voltage_fn, bounds, j)
     res = solve(problem, algorithm, pop_size, n_gen, seed, restarts)
     x = problem.decision(res.x)[0]
-    out = strategy_header(scenario, algorithm, "regular", seed)
-    dev = regular_deviation(x, scenario, voltage_fn, j)
-    out.update(
-        operating_point=operating_point_dict(x),
-        deviation_pct=dev,
+    fields = dict(
+        provenance=Provenance(coefficients_sha256, seed),
         n_evaluations=res.n_evaluations,
-        j_grid_points=int(j.size),
         history=res.history,
     )
     if not res.feasible:
-        n_nan = int(round(res.cv))
-        out.update(
+        fields.update(
             status="infeasible",
             within_band=False,
             message=(
                 f"no operating point within the bounds keeps the voltage defined over "
                 f"[{scenario.j_min_A_cm2}, {scenario.j_max_A_cm2}] A/cm2: the best one found "
-                f"is past its limiting current at {n_nan} of {j.size} grid points"
+                f"is past its limiting current at {int(round(res.cv))} of {j.size} grid points"
             ),
         )
-        return out
-    within = bool(dev["max_abs"] <= scenario.band_pct)
-    out.update(
-        status="ok",
-        within_band=within,
-        message=(
-            f"largest deviation {dev['max_abs']:.2f} % "
-            + ("within" if within else "exceeds")
-            + f" the +-{scenario.band_pct:g} % band"
-        ),
-    )
-    return out
+    return regular_strategy(x, scenario, voltage_fn, j, algorithm, **fields)

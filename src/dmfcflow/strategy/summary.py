@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 
 import pandas as pd
 
 from dmfcflow.strategy.plant import plant_summary
 from dmfcflow.strategy.problems import Scenario
+from dmfcflow.strategy.types import Strategy
 
 SUMMARY_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -32,31 +33,34 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
 
 
 def scenario_summary(
-    scenario: Scenario, strategies: list[Mapping], certification: Mapping, plant: pd.DataFrame
+    scenario: Scenario,
+    strategies: Iterable[Strategy],
+    certification: Mapping,
+    plant: pd.DataFrame,
+
 ) -> pd.DataFrame:
     """Rows for one scenario: strategies (with certification gaps, plant check) and cases."""
     plant_rows = plant_summary(plant, scenario.band_pct).set_index(["strategy", "algorithm"])
     algos = certification["algorithms"]
     rows = []
-    order = {"regular": 0, "adaptive": 1}
-    for s in sorted(strategies, key=lambda s: (order[s["strategy"]], s["algorithm"])):
-        cert = algos.get(s["algorithm"], {}).get(s["strategy"], {})
+    for s in sorted(strategies, key=lambda s: s.sort_key):
+        cert = algos.get(s.algorithm, {}).get(s.kind, {})
         row = {
             "scenario": scenario.name,
-            "strategy": s["strategy"],
-            "algorithm": s["algorithm"],
-            "status": s["status"],
-            "n_adjustments": s.get("n_adjustments", 0),
-            "deviation_min_pct": s["deviation_pct"]["min"],
-            "deviation_max_pct": s["deviation_pct"]["max"],
-            "deviation_max_abs_pct": s["deviation_pct"]["max_abs"],
+            "strategy": s.kind,
+            "algorithm": s.algorithm,
+            "status": s.status,
+            "n_adjustments": s.n_adjustments,
+            "deviation_min_pct": s.deviation_pct.min,
+            "deviation_max_pct": s.deviation_pct.max,
+            "deviation_max_abs_pct": s.deviation_pct.max_abs,
             "reference_max_abs_pct": cert.get("reference_max_abs_pct"),
             "gap_rel": cert.get("gap_rel"),
             "reference_n_adjustments": cert.get("reference_n_adjustments"),
             "minimal_adjustments": cert.get("minimal"),
-            "infeasible_at_j_A_cm2": s.get("infeasible_at_j_A_cm2"),
+            "infeasible_at_j_A_cm2": s.infeasible_at_j_A_cm2,
         }
-        rows.append(_with_plant(row, plant_rows, s["strategy"], s["algorithm"]))
+        rows.append(_with_plant(row, plant_rows, s.kind, s.algorithm))
     for (strategy, algorithm), _ in plant_rows.iterrows():
         if algorithm == "none":
             row = {"scenario": scenario.name, "strategy": strategy, "algorithm": algorithm}
