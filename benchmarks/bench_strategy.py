@@ -23,13 +23,13 @@ import yaml
 
 from dmfcflow.model.parameters import load_parameter_set, published_parameters
 from dmfcflow.strategy import (
+    KINDS,
     DecisionBounds,
     Scenario,
     model_voltage_fn,
     reference_adaptive,
     reference_regular,
-    solve_adaptive,
-    solve_regular,
+    solve_strategy,
 )
 
 
@@ -45,29 +45,30 @@ def _job(args):
     p, _ = coefficients(coeff_path)
     scenario = Scenario.from_mapping(name, spec)
     b = DecisionBounds.from_mapping(bounds)
-    common = dict(
+    weights = dict(w1=opt["w1"], w2=opt["w2"]) if kind == "adaptive" else {}
+    t0 = time.perf_counter()
+    res = solve_strategy(
+        kind,
+        scenario,
+        model_voltage_fn(p),
+        b,
+        algorithm,
         pop_size=opt["pop_size"],
         n_gen=opt["n_gen"],
         seed=opt["seed"],
         j_grid_points=opt["j_grid_points"],
         restarts=opt.get("restarts", 0),
+        **weights,
     )
-    t0 = time.perf_counter()
-    if kind == "regular":
-        res = solve_regular(scenario, model_voltage_fn(p), b, algorithm, **common)
-    else:
-        res = solve_adaptive(
-            scenario, model_voltage_fn(p), b, algorithm, **common, w1=opt["w1"], w2=opt["w2"]
-        )
     return {
         "kind": kind,
         "scenario": name,
         "algorithm": algorithm,
         "seconds": time.perf_counter() - t0,
-        "status": res["status"],
-        "deviation_pct": res["deviation_pct"],
-        "n_adjustments": res.get("n_adjustments"),
-        "n_evaluations": res["n_evaluations"],
+        "status": res.status,
+        "deviation_pct": res.deviation_pct.to_json(),
+        "n_adjustments": res.n_adjustments,
+        "n_evaluations": res.n_evaluations,
     }
 
 
@@ -91,7 +92,7 @@ def main():
     jobs = [
         (kind, name, spec, bounds, opt, algorithm, coeff_path)
         for name, spec in scenarios.items()
-        for kind in ("regular", "adaptive")
+        for kind in KINDS
         for algorithm in opt["algorithms"]
     ]
     t0 = time.perf_counter()

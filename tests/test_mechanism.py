@@ -8,13 +8,20 @@ import pytest
 
 from dmfcflow.analysis.mechanism import (
     MECHANISM_COLUMNS,
-    StrategyFormatError,
     evaluation_points,
     interface_statistics,
     mechanism_analysis,
     plot_mechanism,
     plot_profiles,
-    switch_current_densities,
+)
+from dmfcflow.report.plotting import savefig
+from dmfcflow.strategy import (
+    Deviation,
+    OperatingPoint,
+    Scenario,
+    Section,
+    Strategy,
+    StrategyFormatError,
 )
 
 OP_REG = {"T_K": 322.8, "C_M_mol_L": 0.6, "F_M_ccm": 5.5, "F_A_sccm": 140.8}
@@ -23,19 +30,17 @@ OP_2 = {"T_K": 339.9, "C_M_mol_L": 0.3, "F_M_ccm": 5.5, "F_A_sccm": 126.8}
 OP_3 = {"T_K": 342.8, "C_M_mol_L": 0.3, "F_M_ccm": 5.5, "F_A_sccm": 140.6}
 
 
+SCENARIO = Scenario("s", V_set_V=0.3, j_min_A_cm2=0.02, j_max_A_cm2=0.06, band_pct=20.0)
+NO_DEVIATION = Deviation(0.0, 0.0, 0.0)
+
+
 def _regular(algorithm="GA", op=OP_REG):
-    return {
-        "scenario": "s",
-        "algorithm": algorithm,
-        "strategy": "regular",
-        "status": "ok",
-        "j_min_A_cm2": 0.02,
-        "j_max_A_cm2": 0.06,
-        "operating_point": op,
-    }
+    section = Section(0.02, 0.06, OperatingPoint.from_mapping(op))
+    return Strategy(SCENARIO, "regular", algorithm, (section,), "ok", NO_DEVIATION)
 
 
-def _adaptive(bounds, ops, algorithm="GA"):
+def _adaptive_doc(bounds, ops, algorithm="GA"):
+    """The JSON document of an adaptive strategy (as written to adaptive_{algorithm}.json)."""
     sections = [
         {
             "j_start_A_cm2": a,
@@ -51,12 +56,23 @@ def _adaptive(bounds, ops, algorithm="GA"):
         "algorithm": algorithm,
         "strategy": "adaptive",
         "status": "ok",
+        "V_set_V": 0.3,
+        "band_pct": 20.0,
         "j_min_A_cm2": bounds[0][0],
         "j_max_A_cm2": bounds[-1][1],
         "sections": sections,
         "n_adjustments": len(sections) - 1,
+        "deviation_pct": {"min": 0.0, "max": 0.0, "max_abs": 0.0},
         "infeasible_at_j_A_cm2": None,
     }
+
+
+def _adaptive(bounds, ops, algorithm="GA"):
+    return Strategy.from_json(_adaptive_doc(bounds, ops, algorithm))
+
+
+def _infeasible(kind, algorithm="GA"):
+    return Strategy(SCENARIO, kind, algorithm, (), "infeasible", Deviation.of([]))
 
 
 def toy_simulate(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2, n=10):
@@ -103,7 +119,7 @@ def test_points_one_adjustment():
 def test_points_two_adjustments_use_next_section_start():
     # the paper's tight-band schedule: [0.02, 0.035], [0.035, 0.052], [0.05, 0.06]
     ada = _adaptive([(0.02, 0.035), (0.035, 0.052), (0.05, 0.06)], [OP_1, OP_2, OP_3])
-    assert switch_current_densities(ada) == [0.035, 0.05]
+    assert ada.switch_points_A_cm2 == [0.035, 0.05]
     pts = evaluation_points(_regular(), ada)
     a = pts[pts.strategy == "adaptive"].sort_values("order")
     assert list(a.point) == [
@@ -120,16 +136,13 @@ def test_points_two_adjustments_use_next_section_start():
 
 def test_points_without_usable_strategy():
     ada = _adaptive([(0.02, 0.04), (0.04, 0.06)], [OP_1, OP_2])
-    infeasible = {**_regular(), "status": "infeasible", "operating_point": None}
-    pts = evaluation_points(infeasible, ada)
+    pts = evaluation_points(_infeasible("regular"), ada)
     assert set(pts.strategy) == {"adaptive"}
-    none = evaluation_points(
-        _regular(), {"algorithm": "GA", "status": "infeasible", "sections": []}
-    )
+    none = evaluation_points(_regular(), _infeasible("adaptive"))
     assert list(none.point) == ["j_min", "j_max"]  # regular only, no switch points
-    bad = _adaptive([(0.02, 0.04), (0.04, 0.06)], [OP_1, {"T_K": 320.0}])
+    bad = _adaptive_doc([(0.02, 0.04), (0.04, 0.06)], [OP_1, {"T_K": 320.0}])
     with pytest.raises(StrategyFormatError, match=r"adaptive_GA.json sections\[1\]"):
-        evaluation_points(_regular(), bad)
+        Strategy.from_json(bad, "adaptive_GA.json")
 
 
 def test_mechanism_analysis_statistics_and_profiles(tmp_path):
@@ -155,14 +168,14 @@ def test_mechanism_analysis_statistics_and_profiles(tmp_path):
     assert np.all(np.diff(reg.c_interface_mean_mol_L) < 0)
     prof = profiles[(profiles.algorithm == "GA") & (profiles.point == "switch_1_before")]
     assert prof.c_interface_mol_L.mean() == pytest.approx(row.c_interface_mean_mol_L)
-    plot_mechanism(table, tmp_path / "m.png")
-    plot_profiles(profiles, tmp_path / "p.png")
+    savefig(plot_mechanism(table), tmp_path / "m.png")
+    savefig(plot_profiles(profiles), tmp_path / "p.png")
     assert (tmp_path / "m.png").stat().st_size > 1000 and (tmp_path / "p.png").exists()
 
 
 def test_mechanism_analysis_empty():
     table, profiles = mechanism_analysis(
-        [({"algorithm": "GA", "operating_point": None}, {"algorithm": "GA", "sections": []})],
+        [(_infeasible("regular"), _infeasible("adaptive"))],
         toy_simulate,
     )
     assert table.empty and profiles.empty
@@ -171,10 +184,10 @@ def test_mechanism_analysis_empty():
 
 
 def test_missing_section_bound_is_named():
-    ada = _adaptive([(0.02, 0.04), (0.04, 0.06)], [OP_1, OP_2])
+    ada = _adaptive_doc([(0.02, 0.04), (0.04, 0.06)], [OP_1, OP_2])
     del ada["sections"][1]["j_start_A_cm2"]
     with pytest.raises(StrategyFormatError, match=r"sections\[1\]: needs a numeric j_start_A_cm2"):
-        evaluation_points(_regular(), ada)
+        Strategy.from_json(ada)
 
 
 def test_with_the_virtual_bench():

@@ -10,13 +10,18 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.strategy import (
     DecisionBounds,
     Deviation,
+    OperatingPoint,
+    Provenance,
     RegularProblem,
     Scenario,
+    Section,
     SectionProblem,
     Strategy,
+    StrategyFormatError,
     certify,
     reference_adaptive,
     reference_regular,
@@ -375,9 +380,7 @@ def test_curves_and_plant_check():
     limited_points = sum(  # a switch point beyond 0.055 counts for both its sections
         int(
             np.sum(
-                (j41 > 0.055)
-                & (j41 >= s.j_start_A_cm2 - 1e-12)
-                & (j41 <= s.j_end_A_cm2 + 1e-12)
+                (j41 > 0.055) & (j41 >= s.j_start_A_cm2 - 1e-12) & (j41 <= s.j_end_A_cm2 + 1e-12)
             )
         )
         for s in ada.sections
@@ -470,3 +473,102 @@ def test_design_margin_tightens_the_band_the_optimisers_hold():
 
     with pytest.raises(StrategyError, match="margin_pct"):
         Scenario("toy", 0.30, 0.02, 0.06, band_pct=10.0, margin_pct=10.0)
+
+
+# --- the Strategy type ---------------------------------------------------------------
+
+OP_A = OperatingPoint(T_K=301.7, C_M_mol_L=2.0, F_M_ccm=5.5, F_A_sccm=126.2)
+OP_B = OperatingPoint(T_K=337.4, C_M_mol_L=2.0, F_M_ccm=5.5, F_A_sccm=119.0)
+
+
+def _two_sections():
+    return Strategy(
+        scenario=BASE,
+        kind="adaptive",
+        algorithm="GA",
+        sections=(
+            Section(0.02, 0.0485, OP_A, 0.36, 0.24),
+            Section(0.0485, 0.06, OP_B, 0.36, 0.328),
+        ),
+        status="ok",
+        deviation_pct=Deviation(-19.9, 19.99, 19.99),
+        message="2 section(s)",
+        provenance=Provenance("ab" * 32, 1),
+        n_evaluations=8000,
+        j_grid_points=81,
+        history=[{"section": 0, "attempt": 0, "generation": 1, "f_best": 0.5, "cv_best": 0.0}],
+    )
+
+
+def _write(tmp_path, name, doc):
+    path = tmp_path / name
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def test_strategy_json_round_trip(tmp_path):
+    regular = Strategy(
+        BASE, "regular", "PSO", (Section(0.02, 0.06, OP_A),), "ok", Deviation(-25.3, 25.3, 25.3)
+    )
+    for strategy in (regular, _two_sections()):
+        doc = strategy.to_json()
+        path = _write(tmp_path, f"{strategy.kind}_{strategy.algorithm}.json", doc)
+        back = Strategy.from_json(path)
+        assert back == strategy
+        assert back.to_json() == doc
+    assert regular.n_adjustments == 0 and regular.switch_points_A_cm2 == []
+    ada = _two_sections()
+    assert ada.n_adjustments == 1 and ada.switch_points_A_cm2 == [0.0485]
+    assert ada.to_json()["sections"][1]["operating_point"] == OP_B.as_dict()
+    assert tuple(OP_A.as_dict()) == OPERATING_POINT  # field names from the quantities table
+    # a NaN deviation (undefined voltage) is written as null and read back as NaN
+    undefined = dataclasses.replace(ada, status="infeasible", deviation_pct=Deviation.of([np.nan]))
+    from dmfcflow.workflow_support import write_json
+
+    write_json(undefined.to_json(), tmp_path / "undefined.json")
+    assert np.isnan(Strategy.from_json(tmp_path / "undefined.json").deviation_pct.max_abs)
+
+
+def test_strategy_from_json_names_file_and_key(tmp_path):
+    doc = _two_sections().to_json()
+    missing = {k: v for k, v in doc.items() if k != "deviation_pct"}
+    with pytest.raises(StrategyFormatError, match=r"adaptive_GA.json: missing key\(s\) deviation"):
+        Strategy.from_json(_write(tmp_path, "adaptive_GA.json", missing))
+    gap = json.loads(json.dumps(doc))
+    gap["sections"][1]["j_start_A_cm2"] = 0.05
+    with pytest.raises(
+        StrategyFormatError,
+        match=r"gap_GA.json sections\[1\]\.j_start_A_cm2: gap between sections\[0\]",
+    ):
+        Strategy.from_json(_write(tmp_path, "gap_GA.json", gap))
+    unknown = dict(doc, strategy="hybrid")
+    with pytest.raises(StrategyFormatError, match=r"kind_GA.json strategy: must be one of"):
+        Strategy.from_json(_write(tmp_path, "kind_GA.json", unknown))
+    op = json.loads(json.dumps(doc))
+    del op["sections"][0]["operating_point"]["F_A_sccm"]
+    with pytest.raises(
+        StrategyFormatError, match=r"op.json sections\[0\]\.operating_point: missing F_A_sccm"
+    ):
+        Strategy.from_json(_write(tmp_path, "op.json", op))
+    with pytest.raises(StrategyFormatError, match=r"n.json n_adjustments: is 3"):
+        Strategy.from_json(_write(tmp_path, "n.json", dict(doc, n_adjustments=3)))
+    short = json.loads(json.dumps(doc))
+    short["sections"][1]["j_end_A_cm2"] = 0.055
+    with pytest.raises(StrategyFormatError, match=r"short.json sections\[1\]\.j_end_A_cm2"):
+        Strategy.from_json(_write(tmp_path, "short.json", short))
+    with pytest.raises(StrategyFormatError, match="a regular strategy has one section"):
+        dataclasses.replace(_two_sections(), kind="regular")
+
+
+def test_curves_accept_a_strategy_built_in_memory():
+    def flat(X, j):  # V = 0.3 V + 1 mV per K above 300 K, independent of j
+        return 0.3 + 1e-3 * (np.asarray(X)[:, :1] - 300.0) + 0 * np.asarray(j)[None, :]
+
+    curves = strategy_curves([_two_sections()], {}, BASE, flat, 81)
+    assert set(curves["section"]) == {0, 1}
+    first = curves[curves["section"] == 0]
+    assert first["j_A_cm2"].max() == pytest.approx(0.0485)  # the switch point is in both
+    assert curves.loc[curves["section"] == 1, "j_A_cm2"].min() == pytest.approx(0.0485)
+    assert len(curves) == 81 + 1
+    assert np.allclose(first["V_V"], 0.3 + 1e-3 * 1.7)
+    assert (curves.loc[curves["section"] == 1, "T_K"] == OP_B.T_K).all()

@@ -177,3 +177,19 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
         if rule not in ("all", "strategy_summary"):
             assert "scenario=tight_band" in wildcards, (rule, wildcards)
     assert not any("paper_baseline" in w for _, w in jobs)
+
+
+def test_editing_the_adaptive_weights_reruns_no_regular_solve(workdir):
+    cfg_path = workdir / "config/config.yaml"
+    original = cfg_path.read_text()
+    config = yaml.safe_load(original)
+    config["optimisation"]["w1"] = 2.0
+    cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))
+    try:
+        jobs = _planned_jobs(_snakemake(workdir, "-n"))
+    finally:
+        cfg_path.write_text(original)
+    solves = [w for r, w in jobs if r == "strategy_solve"]
+    assert len(solves) == 2  # adaptive GA of both scenarios
+    assert all("kind=adaptive" in w for w in solves), solves
+    assert "strategy_certify" in {r for r, _ in jobs}  # the reference uses w1 too

@@ -1,4 +1,4 @@
-"""One strategy (kind regular|adaptive) of one scenario with one algorithm -> {kind}_{algorithm}.json.
+"""One strategy (regular|adaptive) of one scenario and algorithm -> {kind}_{algorithm}.json.
 
 An infeasible scenario is a result (status "infeasible"), not a failed job.
 """

@@ -25,8 +25,8 @@ from dmfcflow.model.constants import (
     voltage_equivalent_V,
 )
 from dmfcflow.model.crossover import flux_from_co2
+from dmfcflow.model.quantities import OPERATING_POINT
 
-OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 CURVE_COLUMNS = ("strategy", "algorithm", "j_A_cm2", "V_V", "T_K", "C_M_mol_L")
 
 

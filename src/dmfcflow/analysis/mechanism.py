@@ -134,7 +134,8 @@ def evaluate_points(points: pd.DataFrame, simulate, **simulate_kwargs):
 
     ``simulate(T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2, **simulate_kwargs)`` returns an
     object with ``V_V``, ``limited``, ``N_cross_mol_s_cm2``, ``co2_ppm``, ``x``,
-    ``j_local_A_cm2``, ``c_channel_mol_L`` and ``c_interface_mol_L`` (interface #2).
+    ``j_local_A_cm2``, ``c_channel_mol_L`` and ``c_interface_mol_L``
+    (as :func:`dmfcflow.bench.simulate` does).
     Returns ``(table, profiles)``: one row per point with the interface statistics, and
     one row per point and channel segment.
     """
@@ -182,9 +183,7 @@ def evaluate_points(points: pd.DataFrame, simulate, **simulate_kwargs):
     )
 
 
-def mechanism_analysis(
-    strategies: list[tuple[Strategy, Strategy]], simulate, **simulate_kwargs
-):
+def mechanism_analysis(strategies: list[tuple[Strategy, Strategy]], simulate, **simulate_kwargs):
     """Points and bench results for several (regular, adaptive) pairs, e.g. one per algorithm."""
     frames = [evaluation_points(reg, ada) for reg, ada in strategies]
     frames = [f for f in frames if not f.empty]

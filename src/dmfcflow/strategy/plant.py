@@ -69,9 +69,7 @@ def plant_check(
 ) -> pd.DataFrame:
     """One row per strategy piece and grid current density: model vs plant (``plant_check.csv``)."""
     j_grid = scenario.j_grid(j_grid_points)
-    items = [
-        (name, "none", [(0, cases[name].vector(), j_grid)]) for name in sorted(cases)
-    ]
+    items = [(name, "none", [(0, cases[name].vector(), j_grid)]) for name in sorted(cases)]
     for strat in sorted(strategies, key=lambda s: s.sort_key):
         items.append((strat.kind, strat.algorithm, strat.pieces(j_grid)))
     frames = []

@@ -129,8 +129,7 @@ class DecisionBounds:
         xu = np.asarray(self.xu, dtype=float).reshape(-1)
         if xl.shape != (4,) or xu.shape != (4,):
             raise StrategyError(
-                "bounds: need one [low, high] pair for each of "
-                + ", ".join(OPERATING_POINT)
+                "bounds: need one [low, high] pair for each of " + ", ".join(OPERATING_POINT)
             )
         for name, lo, hi in zip(OPERATING_POINT, xl, xu, strict=True):
             if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):

@@ -23,7 +23,7 @@ from dmfcflow.strategy.types import (
 
 
 def section_record(x, j_grid, i_start: int, i_end: int, voltage_fn: VoltageFn) -> Section:
-    """The section [j[i_start], j[i_end]] (A/cm2) at operating point ``x``, with its end voltages (V)."""
+    """Section [j[i_start], j[i_end]] (A/cm2) at operating point ``x``; end voltages in V."""
     V = np.asarray(voltage_fn(np.atleast_2d(x), j_grid[[i_start, i_end]]))[0]
     return Section(
         float(j_grid[i_start]),

@@ -37,7 +37,6 @@ def scenario_summary(
     strategies: Iterable[Strategy],
     certification: Mapping,
     plant: pd.DataFrame,
-
 ) -> pd.DataFrame:
     """Rows for one scenario: strategies (with certification gaps, plant check) and cases."""
     plant_rows = plant_summary(plant, scenario.band_pct).set_index(["strategy", "algorithm"])

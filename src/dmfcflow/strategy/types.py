@@ -153,7 +153,9 @@ class Section:
         return cls(
             _number(doc, "j_start_A_cm2", where, path),
             _number(doc, "j_end_A_cm2", where, path),
-            OperatingPoint.from_mapping(doc.get("operating_point"), where, f"{path}.operating_point"),
+            OperatingPoint.from_mapping(
+                doc.get("operating_point"), where, f"{path}.operating_point"
+            ),
             _number(doc, "V_start_V", where, path, optional=True),
             _number(doc, "V_end_V", where, path, optional=True),
         )
@@ -185,7 +187,8 @@ class Deviation:
         missing = [k for k in ("min", "max", "max_abs") if k not in doc]
         if missing:
             _raise(where, path, f"missing {', '.join(missing)}")
-        return cls(*(_number(doc, k, where, path, optional=True) for k in ("min", "max", "max_abs")))
+        values = (_number(doc, k, where, path, optional=True) for k in ("min", "max", "max_abs"))
+        return cls(*values)
 
 
 _REQUIRED = ("scenario", "strategy", "algorithm", "status", "sections", "deviation_pct")
@@ -355,9 +358,7 @@ def _fields(doc: Mapping, where: str) -> dict:
     sections = doc["sections"]
     if not isinstance(sections, list):
         _raise(where, "sections", f"needs a list, got {sections!r}")
-    sections = tuple(
-        Section.from_json(s, where, f"sections[{i}]") for i, s in enumerate(sections)
-    )
+    sections = tuple(Section.from_json(s, where, f"sections[{i}]") for i, s in enumerate(sections))
     kind, status = doc["strategy"], doc["status"]
     _check(where, scenario, kind, status, sections)
     n_adj = doc.get("n_adjustments", max(len(sections) - 1, 0))
@@ -424,4 +425,4 @@ def _check(where: str, scenario: Scenario, kind, status, sections) -> None:
     if status == "ok" and sections[-1].j_end_A_cm2 < scenario.j_max_A_cm2 - section_tolerance(
         scenario.j_max_A_cm2
     ):
-        _raise(where, f"sections[{last}].j_end_A_cm2", "status ok needs the schedule to reach j_max")
+        _raise(where, f"sections[{last}].j_end_A_cm2", "status ok needs it to reach j_max")
