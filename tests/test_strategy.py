@@ -572,3 +572,20 @@ def test_curves_accept_a_strategy_built_in_memory():
     assert len(curves) == 81 + 1
     assert np.allclose(first["V_V"], 0.3 + 1e-3 * 1.7)
     assert (curves.loc[curves["section"] == 1, "T_K"] == OP_B.T_K).all()
+
+
+def test_one_solve_entry_point_over_the_kind():
+    from dmfcflow.strategy import StrategyError, solve_strategy
+
+    opts = dict(FAST, n_gen=5)
+    reg = solve_strategy("regular", BASE, toy_linear, BOUNDS, "GA", **opts, coefficients_sha256="x")
+    assert reg == dataclasses.replace(
+        solve_regular(BASE, toy_linear, BOUNDS, "GA", **opts), provenance=Provenance("x", 3)
+    )
+    assert reg.kind == "regular" and len(reg.sections) == 1 and reg.provenance.seed == 3
+    ada = solve_strategy("adaptive", BASE, toy_window, BOUNDS, "PSO", **opts, w1=1.0, w2=0.01)
+    assert ada.kind == "adaptive" and ada.sections[0].j_start_A_cm2 == BASE.j_min_A_cm2
+    with pytest.raises(StrategyError, match="w1 and optimisation.w2"):
+        solve_strategy("adaptive", BASE, toy_window, BOUNDS, "PSO", **opts)
+    with pytest.raises(StrategyError, match="kind must be one of regular, adaptive"):
+        solve_strategy("hybrid", BASE, toy_window, BOUNDS, "PSO", **opts)

@@ -15,32 +15,21 @@ def solve_strategy(
     bounds: DecisionBounds,
     algorithm: str,
     *,
-    pop_size: int,
-    n_gen: int,
-    seed: int,
-    j_grid_points: int,
-    restarts: int = 0,
     w1: float | None = None,
     w2: float | None = None,
-    coefficients_sha256: str | None = None,
+    **settings,
 ) -> Strategy:
     """Solve the ``kind`` (regular|adaptive) strategy of ``scenario`` with ``algorithm``.
 
-    ``w1`` (1/V) and ``w2`` (A/cm2) weigh the adaptive objective (paper eq. 2) and are
-    required for it only. An infeasible scenario is a result (status "infeasible").
+    ``settings`` are the optimiser settings of :func:`~dmfcflow.strategy.regular.solve_regular`
+    (pop_size, n_gen, seed, j_grid_points, restarts, coefficients_sha256). ``w1`` (1/V) and
+    ``w2`` (A/cm2) weigh the adaptive objective (paper eq. 2) and are required for it
+    only. An infeasible scenario is a result (status "infeasible"), not an error.
     """
-    common = dict(
-        pop_size=pop_size,
-        n_gen=n_gen,
-        seed=seed,
-        j_grid_points=j_grid_points,
-        restarts=restarts,
-        coefficients_sha256=coefficients_sha256,
-    )
     if kind == "regular":
-        return solve_regular(scenario, voltage_fn, bounds, algorithm, **common)
+        return solve_regular(scenario, voltage_fn, bounds, algorithm, **settings)
     if kind == "adaptive":
         if w1 is None or w2 is None:
             raise StrategyError("optimisation.w1 and optimisation.w2 are needed for adaptive")
-        return solve_adaptive(scenario, voltage_fn, bounds, algorithm, **common, w1=w1, w2=w2)
+        return solve_adaptive(scenario, voltage_fn, bounds, algorithm, **settings, w1=w1, w2=w2)
     raise StrategyError(f"strategy kind must be one of {', '.join(KINDS)}, got {kind!r}")

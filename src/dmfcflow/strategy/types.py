@@ -93,7 +93,7 @@ def _raise(where, path, problem):
 
 
 def _op_from_mapping(cls, op: Mapping, where: str = "operating point", path: str = ""):
-    """An operating point from ``{T_K, C_M_mol_L, F_M_ccm, F_A_sccm}`` (finite numbers)."""
+    """An operating point from a mapping with every :data:`OPERATING_POINT` key (finite)."""
     if not isinstance(op, Mapping):
         _raise(where, path, f"needs a mapping of {list(OPERATING_POINT)}, got {op!r}")
     missing = [name for name in OPERATING_POINT if name not in op]
@@ -105,14 +105,14 @@ def _op_from_mapping(cls, op: Mapping, where: str = "operating point", path: str
     return cls(*values)
 
 
-#: One operating point x (paper eq. 1); its fields are :data:`OPERATING_POINT`
-#: (K, mol/L, cm3/min, sccm).
+#: One operating point x (paper eq. 1); its fields are
+#: :data:`dmfcflow.model.quantities.OPERATING_POINT` (names and units from there).
 OperatingPoint = make_dataclass(
     "OperatingPoint",
     [(name, float) for name in OPERATING_POINT],
     frozen=True,
     namespace={
-        "__doc__": "An operating point x = (T_K, C_M_mol_L, F_M_ccm, F_A_sccm) of paper eq. 1.",
+        "__doc__": f"An operating point x = ({', '.join(OPERATING_POINT)}) of paper eq. 1.",
         "from_mapping": classmethod(_op_from_mapping),
         "from_vector": classmethod(lambda cls, x: cls(*(float(v) for v in x))),
         "vector": lambda self: np.array([getattr(self, n) for n in OPERATING_POINT]),
