@@ -25,6 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = """\
 from snakemake.utils import validate
 
+from dmfcflow.strategy.types import KINDS
+
 
 configfile: "config/config.yaml"
 
@@ -38,6 +40,7 @@ include: "workflow/rules/common.smk"
 wildcard_constraints:
     scenario="|".join(SCENARIOS),
     algorithm="|".join(ALGORITHMS),
+    kind="|".join(KINDS),
 
 
 rule all:
@@ -162,11 +165,11 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
     assert rules == sorted(
         [
             "all",
-            "strategy_adaptive",
             "strategy_certify",
             "strategy_curves",
             "strategy_plant_check",
-            "strategy_regular",
+            "strategy_solve",
+            "strategy_solve",
             "strategy_summary",
         ]
     )
@@ -174,3 +177,19 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
         if rule not in ("all", "strategy_summary"):
             assert "scenario=tight_band" in wildcards, (rule, wildcards)
     assert not any("paper_baseline" in w for _, w in jobs)
+
+
+def test_editing_the_adaptive_weights_reruns_no_regular_solve(workdir):
+    cfg_path = workdir / "config/config.yaml"
+    original = cfg_path.read_text()
+    config = yaml.safe_load(original)
+    config["optimisation"]["w1"] = 2.0
+    cfg_path.write_text(yaml.safe_dump(config, sort_keys=False))
+    try:
+        jobs = _planned_jobs(_snakemake(workdir, "-n"))
+    finally:
+        cfg_path.write_text(original)
+    solves = [w for r, w in jobs if r == "strategy_solve"]
+    assert len(solves) == 2  # adaptive GA of both scenarios
+    assert all("kind=adaptive" in w for w in solves), solves
+    assert "strategy_certify" in {r for r, _ in jobs}  # the reference uses w1 too

@@ -27,7 +27,6 @@ from dmfcflow.model.quantities import OPERATING_POINT
 
 #: The operating-point columns (T, C_M, F_M, F_A); an alias of
 #: :data:`dmfcflow.model.quantities.OPERATING_POINT`, which defines them.
-OPERATING_POINT_COLUMNS: tuple[str, ...] = OPERATING_POINT
 
 
 def open_circuit_voltage(T_K, C_M_mol_L, F_A_sccm, p: ModelParameters):
@@ -99,6 +98,6 @@ def voltage_grid(X, j_A_cm2, p: ModelParameters):
     """
     X = np.asarray(X, dtype=float)
     if X.shape[-1] != 4:
-        raise ValueError(f"operating points need 4 columns {OPERATING_POINT_COLUMNS}")
+        raise ValueError(f"operating points need 4 columns {OPERATING_POINT}")
     cols = [X[..., i, None] for i in range(4)]
     return cell_voltage(np.asarray(j_A_cm2, dtype=float), *cols, p)
