@@ -25,9 +25,6 @@ import numpy as np
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.quantities import OPERATING_POINT
 
-#: The operating-point columns (T, C_M, F_M, F_A); an alias of
-#: :data:`dmfcflow.model.quantities.OPERATING_POINT`, which defines them.
-
 
 def open_circuit_voltage(T_K, C_M_mol_L, F_A_sccm, p: ModelParameters):
     """Open-circuit sub-model (k1-k4), V."""
