@@ -12,6 +12,9 @@ bounds:
   C_M_mol_L: [0.25, 2.0]
   F_M_ccm: [3.5, 5.5]
   F_A_sccm: [81.2, 140.8]
+# Bounds beyond the factor ranges of the training runs are an error (the model would
+# extrapolate); true accepts them and records each one in results/validated/raw_data.json.
+allow_extrapolation: false
 
 model:
   # Which coefficient set drives every stage downstream of the fit:

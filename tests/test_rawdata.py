@@ -279,10 +279,11 @@ def test_current_density_in_mA_per_cm2(raw_dir, raw_edit):
         value = float(raw_edit.get("polarization.csv", line, "j_A_cm2"))
         raw_edit.set("polarization.csv", line, "j_A_cm2", f"{1000 * value:g}")
     err = expect_error(raw_dir)
-    for line in (10, 11, 12, 13):  # j >= 20 mA/cm2 -> value >> 5
-        find(err, "polarization.csv", line, "j_A_cm2", "looks like mA/cm2", "[0, 5] A/cm2")
-    # 10 mA/cm2 -> "10" is > 5 as well; 0 stays valid
-    assert not [p for p in err.problems if p.line == 8]
+    # one problem for the column, not one per cell: a count and the first lines
+    (p,) = find(err, "polarization.csv", 9, "j_A_cm2", "looks like mA/cm2", "[0, 5] A/cm2")
+    assert p.count == 5 and p.lines == (9, 10, 11, 12, 13)  # 10..60 mA/cm2; 0 stays valid
+    assert "(and 4 more row(s) like it; lines 9, 10, 11, 12, 13)" in p.message
+    assert len(err.problems) == 1
 
 
 def test_negative_voltage_beyond_noise(raw_dir, raw_edit):
@@ -436,8 +437,8 @@ def test_all_problems_of_all_files_reported_at_once(raw_dir, raw_edit):
 
 
 def test_problem_list_is_capped_per_file(raw_dir, raw_edit):
-    for line in range(2, 42):
-        raw_edit.set("polarization.csv", line, "V_V", "bad")
+    for k in range(40):  # 40 different problems (points of 40 unknown runs)
+        raw_edit.append_line("polarization.csv", f"X{k},13,0.01,0.5,900")
     err = expect_error(raw_dir)
     assert len(err.problems) == MAX_PROBLEMS_PER_FILE
     assert err.omitted == {"polarization.csv": 40 - MAX_PROBLEMS_PER_FILE}

@@ -1,21 +1,111 @@
 """Checks of the workflow configuration that JSON Schema cannot express.
 
 The schema (``workflow/schemas/config.schema.yaml``) fixes types and defaults; this
-module checks relations between values and names the offending key.
+module checks relations between values and names the offending key: every number
+finite (JSON Schema lets NaN and inf through), names matched in full (Python's ``$``
+also matches before a trailing newline), and no key given twice in a config file.
 """
 
 from __future__ import annotations
 
+import math
+import re
+
+import yaml
+
+from dmfcflow.data.readers import load_yaml
+
 FACTORS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
+# Scenario and reference-case names become file names and wildcard values.
+NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9_-]*")
+# Jupyter kernel names: ASCII letters, digits, '.', '_', '-' (jupyter_client's rule).
+KERNEL_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 
 
 class ConfigError(ValueError):
     """A configuration value that cannot work; the message names the key."""
 
 
-def check_config(config: dict) -> None:
-    """Raise ``ConfigError`` listing every semantic problem of ``config``."""
-    problems: list[str] = []
+def non_finite_keys(value, key: str = "") -> list[str]:
+    """Dotted keys (``a.b[0]``) of every NaN or infinite number in ``value``."""
+    if isinstance(value, dict):
+        return [k for sub, v in value.items() for k in non_finite_keys(v, _join(key, sub))]
+    if isinstance(value, (list, tuple)):
+        return [k for i, v in enumerate(value) for k in non_finite_keys(v, f"{key}[{i}]")]
+    if isinstance(value, float) and not math.isfinite(value):
+        return [key]
+    return []
+
+
+def _join(key: str, sub) -> str:
+    return f"{key}.{sub}" if key else str(sub)
+
+
+def check_config_files(paths) -> None:
+    """Raise ``ConfigError`` if a config file is not YAML or gives a key twice."""
+    problems = []
+    for path in paths:
+        try:
+            load_yaml(path)
+        except yaml.YAMLError as err:
+            problems.append(f"{path}: {err}")
+    if problems:
+        raise ConfigError("invalid configuration file:\n  " + "\n  ".join(problems))
+
+
+def _name_problems(config: dict) -> list[str]:
+    problems = []
+    for section in ("scenarios", "reference_cases"):
+        for name in config.get(section, {}) or {}:
+            if not NAME_PATTERN.fullmatch(str(name)):
+                problems.append(
+                    f"{section}: name {name!r} must be a letter followed by letters, digits, "
+                    "'_' or '-' (no spaces or line breaks)"
+                )
+    kernel = config.get("reports", {}).get("kernel", "python3")
+    if not KERNEL_PATTERN.fullmatch(str(kernel)):
+        problems.append(
+            f"reports.kernel: {kernel!r} is not a Jupyter kernel name (letters, digits, "
+            "'.', '_', '-'; see `jupyter kernelspec list`)"
+        )
+    return problems
+
+
+def _scenario_problems(scen: str, spec: dict) -> list[str]:
+    problems = []
+    key = f"scenarios.{scen}"
+    if spec["V_set_V"] <= 0:
+        problems.append(f"{key}.V_set_V: must be > 0 V, got {spec['V_set_V']}")
+    if spec["j_min_A_cm2"] <= 0:
+        problems.append(f"{key}.j_min_A_cm2: must be > 0 A/cm2, got {spec['j_min_A_cm2']}")
+    if not spec["j_min_A_cm2"] < spec["j_max_A_cm2"]:
+        problems.append(
+            f"{key}: j_min_A_cm2 ({spec['j_min_A_cm2']}) must be below "
+            f"j_max_A_cm2 ({spec['j_max_A_cm2']})"
+        )
+    if not 0 < spec["band_pct"] < 100:
+        problems.append(f"{key}.band_pct: must lie in (0, 100) percent, got {spec['band_pct']}")
+    elif not 0 <= spec.get("margin_pct", 0.0) < spec["band_pct"]:
+        problems.append(
+            f"{key}.margin_pct: must lie in [0, band_pct) percentage points, "
+            f"got {spec['margin_pct']}"
+        )
+    return problems
+
+
+def check_config(config: dict, files=()) -> None:
+    """Raise ``ConfigError`` listing every semantic problem of ``config``.
+
+    ``files`` are the config files it was read from (checked for duplicate keys first).
+    """
+    check_config_files(files)
+    bad = non_finite_keys(config)
+    if bad:  # later checks compare numbers; NaN would slip through them
+        raise ConfigError(
+            "invalid configuration:\n  "
+            + "\n  ".join(f"{k}: must be a finite number, got NaN or inf" for k in bad)
+        )
+    problems: list[str] = _name_problems(config)
     for name in FACTORS:
         low, high = config.get("bounds", {}).get(name, (0.0, 1.0))
         if not low < high:
@@ -23,25 +113,15 @@ def check_config(config: dict) -> None:
         elif low <= 0:
             problems.append(f"bounds.{name}: bounds must be positive, got lower bound {low}")
     for scen, spec in config.get("scenarios", {}).items():
-        key = f"scenarios.{scen}"
-        if spec["V_set_V"] <= 0:
-            problems.append(f"{key}.V_set_V: must be > 0 V, got {spec['V_set_V']}")
-        if spec["j_min_A_cm2"] <= 0:
-            problems.append(f"{key}.j_min_A_cm2: must be > 0 A/cm2, got {spec['j_min_A_cm2']}")
-        if not spec["j_min_A_cm2"] < spec["j_max_A_cm2"]:
-            problems.append(
-                f"{key}: j_min_A_cm2 ({spec['j_min_A_cm2']}) must be below "
-                f"j_max_A_cm2 ({spec['j_max_A_cm2']})"
-            )
-        if not 0 < spec["band_pct"] < 100:
-            problems.append(f"{key}.band_pct: must lie in (0, 100) percent, got {spec['band_pct']}")
-        elif not 0 <= spec.get("margin_pct", 0.0) < spec["band_pct"]:
-            problems.append(
-                f"{key}.margin_pct: must lie in [0, band_pct) percentage points, "
-                f"got {spec['margin_pct']}"
-            )
+        problems += _scenario_problems(scen, spec)
     if not config.get("scenarios"):
         problems.append("scenarios: at least one scenario is needed")
+    opt = config.get("optimisation", {})
+    if opt.get("w1", 1.0) == 0 and opt.get("w2", 0.01) == 0:
+        problems.append(
+            "optimisation.w1, optimisation.w2: both are 0, so the adaptive objective "
+            "(paper eq. 2) is constant; give at least one a positive weight"
+        )
     if problems:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
@@ -79,6 +159,4 @@ def schema_markdown(schema: dict) -> str:
 if __name__ == "__main__":  # python -m dmfcflow.config SCHEMA -> markdown table
     import sys
 
-    import yaml
-
-    print(schema_markdown(yaml.safe_load(open(sys.argv[1]))))
+    print(schema_markdown(load_yaml(sys.argv[1])))

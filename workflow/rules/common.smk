@@ -4,7 +4,7 @@ from pathlib import Path
 
 from dmfcflow.config import check_config
 
-check_config(config)
+check_config(config, files=workflow.configfiles)
 
 RAW_DIR = Path(config["raw_dir"])
 RAW_TABLES = ["runs", "polarization", "hfr", "steps", "step_response"]

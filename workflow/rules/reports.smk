@@ -73,10 +73,10 @@ rule render_scenario_report:
     params:
         kernel=config["reports"]["kernel"],
     shell:
-        "(papermill {input.notebook} {output.notebook} -k {params.kernel}"
-        " -p scenario {wildcards.scenario} -p results_dir results --cwd . --no-progress-bar"
-        " && jupyter nbconvert --to html --no-input {output.notebook}"
-        " --output-dir results/reports) > {log} 2>&1"
+        "(papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
+        " -r scenario {wildcards.scenario:q} -p results_dir results --cwd . --no-progress-bar"
+        " && jupyter nbconvert --to html --no-input {output.notebook:q}"
+        " --output-dir results/reports) > {log:q} 2>&1"
 
 
 rule render_campaign_report:
@@ -100,10 +100,10 @@ rule render_campaign_report:
     params:
         kernel=config["reports"]["kernel"],
     shell:
-        "(papermill {input.notebook} {output.notebook} -k {params.kernel}"
+        "(papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
         " -p results_dir results --cwd . --no-progress-bar"
-        " && jupyter nbconvert --to html --no-input {output.notebook}"
-        " --output-dir results/reports) > {log} 2>&1"
+        " && jupyter nbconvert --to html --no-input {output.notebook:q}"
+        " --output-dir results/reports) > {log:q} 2>&1"
 
 
 STAGE_TARGETS["reports"] = [

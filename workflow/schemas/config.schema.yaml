@@ -54,6 +54,16 @@ properties:
           run or optimum exceeds 140.8; the default is the design range.
         default: [81.2, 140.8]
 
+  allow_extrapolation:
+    type: boolean
+    description: >-
+      Allow decision bounds that reach beyond the factor ranges of the runs the model is
+      fitted on (fit.train_purposes). false (default): such bounds are an error of rule
+      validate_raw_data. true: accepted, and the validation marker
+      (results/validated/raw_data.json) records every extrapolated bound under
+      "extrapolation".
+    default: false
+
   model:
     type: object
     description: Semi-empirical model settings.
@@ -97,12 +107,17 @@ properties:
   degradation:
     type: object
     description: Degradation compensation.
+    additionalProperties: false
     default: {}
     properties:
       reference_time_h:
         type: number
         minimum: 0
-        description: Operating hours every run is compensated to (h).
+        maximum: 100000
+        description: >-
+          Operating hours every run is compensated to (h). Validation (rule
+          validate_raw_data) also requires it to lie within the campaign, between the
+          first run's start_h and the last t_h of polarization.csv.
         default: 0.0
       j_A_cm2:
         type: array
@@ -128,6 +143,7 @@ properties:
   fit:
     type: object
     description: Staged regression of the semi-empirical model.
+    additionalProperties: false
     default: {}
     properties:
       n_starts:
@@ -275,6 +291,7 @@ properties:
   optimisation:
     type: object
     description: Regular and adaptive strategy optimisation (pymoo).
+    additionalProperties: false
     default: {}
     properties:
       seed:
@@ -316,7 +333,7 @@ properties:
       w2:
         type: number
         minimum: 0
-        description: Weight of the inverse section width (A/cm2), paper eq. 2.
+        description: Weight of the inverse section width (A/cm2), paper eq. 2; w1 and w2 must not both be 0.
         default: 0.01
       reference_grid_points:
         type: integer
@@ -331,7 +348,9 @@ properties:
 
   scenarios:
     type: object
-    description: Requirement scenarios; each holds V_set within +-band_pct % over [j_min, j_max].
+    description: >-
+      Requirement scenarios; each holds V_set within +-band_pct % over [j_min, j_max]. A
+      name is a letter followed by letters, digits, '_' or '-' (it becomes a file name).
     default: {}
     additionalProperties:
       type: object
@@ -351,7 +370,7 @@ properties:
             so that model-plant mismatch does not carry the cell out of the band; results
             are reported against band_pct.
     propertyNames:
-      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+      pattern: "^[A-Za-z][A-Za-z0-9_-]*$"
 
   reference_cases:
     type: object
@@ -360,7 +379,7 @@ properties:
     additionalProperties:
       $ref: "#/definitions/operating_point"
     propertyNames:
-      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+      pattern: "^[A-Za-z][A-Za-z0-9_-]*$"
 
   efficiency:
     type: object
@@ -525,9 +544,11 @@ properties:
   reports:
     type: object
     description: Papermill-executed report notebooks.
+    additionalProperties: false
     default: {}
     properties:
       kernel:
         type: string
-        description: Jupyter kernel name papermill runs the notebooks with.
+        pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"
+        description: Jupyter kernel name papermill runs the notebooks with (letters, digits, '.', '_', '-').
         default: python3

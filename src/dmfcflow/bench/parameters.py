@@ -16,6 +16,8 @@ from pathlib import Path
 
 import yaml
 
+from dmfcflow.data.readers import load_yaml
+
 #: Reference temperature of every Arrhenius law of the bench (K).
 T_REF_K = 323.15
 
@@ -155,11 +157,12 @@ def load_bench_parameters(path: str | Path | None = None) -> BenchParameters:
     """The calibrated bench parameter set shipped in the package, or one from ``path``."""
     if path is None:
         text = (resources.files("dmfcflow") / "bench" / "calibrated.yaml").read_text()
-        return parameters_from_document(yaml.safe_load(text), "dmfcflow/bench/calibrated.yaml")
+        source = "dmfcflow/bench/calibrated.yaml"
+        return parameters_from_document(load_yaml(source, text), source)
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"bench parameter file {path} does not exist")
-    return parameters_from_document(yaml.safe_load(path.read_text()), str(path))
+    return parameters_from_document(load_yaml(path), str(path))
 
 
 _SCOTT = (

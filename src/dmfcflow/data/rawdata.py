@@ -28,9 +28,7 @@ The physical limits every numeric column must respect are in :data:`PHYSICAL_LIM
 
 from __future__ import annotations
 
-import csv
 import hashlib
-import io
 import math
 import re
 from dataclasses import dataclass, field
@@ -40,11 +38,16 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from dmfcflow.data.plausibility import check_curves
+from dmfcflow.data.readers import ReadError, csv_records, load_yaml, yaml_error_line
+
 FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 PURPOSES: tuple[str, ...] = ("design", "degradation", "validation", "reference")
 MIN_POINTS_PER_RUN = 3
 MIN_SAMPLES_PER_STEP = 3
 MAX_PROBLEMS_PER_FILE = 25
+# Line numbers shown for a problem found on many rows.
+SHOWN_LINES = 5
 # Relative tolerance when comparing commanded step_response values with steps.csv.
 COMMAND_RTOL = 1e-3
 
@@ -70,12 +73,18 @@ class RawDataError(ValueError):
 
 @dataclass(frozen=True)
 class Problem:
-    """One problem: ``file`` (name in raw_dir), editor ``line`` (or None), ``column``."""
+    """One problem: ``file`` (name in raw_dir), editor ``line`` (or None), ``column``.
+
+    A problem found on many rows is reported once: ``line`` and ``message`` are the
+    first row's, ``count`` the number of rows, ``lines`` the first few of them.
+    """
 
     file: str
     message: str
     line: int | None = None
     column: str | None = None
+    count: int = 1
+    lines: tuple[int, ...] = ()
 
     def __str__(self) -> str:
         where = self.file
@@ -199,6 +208,8 @@ class RawData:
     step_response: pd.DataFrame
     cell: dict
     raw_dir: Path = field(default_factory=Path)
+    # Accepted but implausible features (listed in the validation marker's warnings).
+    warnings: list[str] = field(default_factory=list)
 
     def points_per_run(self) -> dict[str, int]:
         counts = self.polarization.groupby("run_id", sort=True).size()
@@ -213,28 +224,61 @@ def _base_column(column: str) -> str:
 
 
 class _Collector:
-    """Problems per file, keeping at most ``cap`` of each file."""
+    """Problems per file, one per (file, column, kind), at most ``cap`` per file.
+
+    ``add(..., kind=K)`` merges every problem of the same file, column and kind ``K``
+    (a value-free description) into one :class:`Problem` with a row count and the
+    first :data:`SHOWN_LINES` lines, so a wrong unit in a column is one line, not one
+    per cell. Without ``kind`` each call is its own problem.
+    """
 
     def __init__(self, cap: int = MAX_PROBLEMS_PER_FILE):
         self.cap = cap
-        self.problems: list[Problem] = []
-        self.count: dict[str, int] = {}
+        self._groups: dict[tuple, list] = {}
 
-    def add(self, file: str, message: str, line=None, column=None) -> None:
-        self.count[file] = self.count.get(file, 0) + 1
-        if self.count[file] <= self.cap:
-            line = None if line is None else int(line)
-            self.problems.append(Problem(file, message, line, column))
+    def add(self, file: str, message: str, line=None, column=None, kind=None) -> None:
+        line = None if line is None else int(line)
+        key = (file, column, kind) if kind is not None else (len(self._groups), None, None)
+        group = self._groups.get(key)
+        if group is None:
+            self._groups[key] = [file, message, line, column, 1, [] if line is None else [line]]
+            return
+        group[4] += 1
+        if line is not None and len(group[5]) < SHOWN_LINES:
+            group[5].append(line)
 
     def has(self, file: str) -> bool:
-        return self.count.get(file, 0) > 0
+        return any(g[0] == file for g in self._groups.values())
 
-    def omitted(self) -> dict[str, int]:
-        return {f: n - self.cap for f, n in self.count.items() if n > self.cap}
+    def _merged(self) -> list[Problem]:
+        merged = []
+        for file, message, line, column, count, lines in self._groups.values():
+            if count > 1:
+                shown = ", ".join(str(x) for x in lines) + (", ..." if count > len(lines) else "")
+                message += f" (and {count - 1} more row(s) like it; lines {shown})"
+            merged.append(Problem(file, message, line, column, count, tuple(lines)))
+        return merged
+
+    def finish(self, order: dict[str, int]) -> tuple[list[Problem], dict[str, int]]:
+        """The problems sorted by file and line, capped per file, and the omitted counts."""
+        problems = sorted(
+            self._merged(),
+            key=lambda p: (order.get(p.file, -1), p.line is not None, p.line or 0),
+        )
+        kept, seen = [], {}
+        for p in problems:
+            seen[p.file] = seen.get(p.file, 0) + 1
+            if seen[p.file] <= self.cap:
+                kept.append(p)
+        return kept, {f: n - self.cap for f, n in seen.items() if n > self.cap}
 
 
 _NAN_WORDS = {"nan", "-nan", "+nan", "na", "n/a", "null", "none", "#n/a", "nat"}
 _DECIMAL_COMMA = re.compile(r"^[-+]?\d+,\d+$")
+EUROPEAN = (
+    "looks like a European spreadsheet export (';' between fields, decimal commas): "
+    "use ',' as delimiter and '.' as decimal separator"
+)
 
 
 def _read_table(path: Path, spec: TableSpec, out: _Collector):
@@ -254,24 +298,61 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
     if not text.strip():
         out.add(fname, f"the file is empty; expected a header line with columns {expected}")
         return None
-    reader = csv.reader(io.StringIO(text))
-    header = None
-    for row in reader:
-        if any(cell.strip() for cell in row):
-            header = [cell.strip() for cell in row]
-            header_line = reader.line_num
-            break
-    if header is None:
+    try:
+        records = list(csv_records(text, fname))
+    except ReadError as err:
+        out.add(fname, err.message, err.line)
+        return None
+    nonblank = [k for k, (_, row) in enumerate(records) if any(c.strip() for c in row)]
+    if not nonblank:
         out.add(fname, f"has no header line; expected a header with columns {expected}")
         return None
+    k = nonblank[0]
+    header_line, header = records[k][0], [cell.strip() for cell in records[k][1]]
+    if _european(header, spec):
+        out.add(fname, EUROPEAN, header_line)
+        return None
+    if not _check_header(header, header_line, spec, expected, out):
+        return None
+    rows, lines = [], []
+    for line, row in records[k + 1 :]:
+        if not any(cell.strip() for cell in row):
+            continue
+        if len(row) != len(header):
+            hint = f"; if it uses decimal commas: {EUROPEAN}" if len(row) > len(header) else ""
+            out.add(
+                fname,
+                f"has {len(row)} fields, expected {len(header)} (one per header column){hint}",
+                line,
+                kind="fields",
+            )
+            continue
+        rows.append([cell.strip() for cell in row])
+        lines.append(line)
+    if not rows and not out.has(fname):
+        out.add(fname, f"has a header but no data rows; expected rows with columns {expected}")
+        return None
+    frame = pd.DataFrame(rows, columns=header, dtype=object)
+    return frame, np.asarray(lines, dtype=int)
+
+
+def _european(header: list[str], spec: TableSpec) -> bool:
+    """Whether the header is ``;``-separated (a spreadsheet export with decimal commas)."""
+    cells = [c.strip() for h in header for c in h.split(";")]
+    return any(";" in h for h in header) and set(spec.required) <= set(cells)
+
+
+def _check_header(header, header_line, spec: TableSpec, expected: str, out) -> bool:
+    """Report duplicated, missing and unexpected header columns; True if none."""
+    fname = spec.filename
     seen: dict[str, int] = {}
     for col in header:
         seen[col] = seen.get(col, 0) + 1
-    bad = False
+    good = True
     for col, n in seen.items():
         if n > 1:
             out.add(fname, f"column appears {n} times in the header", header_line, col or "''")
-            bad = True
+            good = False
     missing = [c for c in spec.required if c not in seen]
     extra = [c for c in header if c not in spec.required and c not in spec.optional]
     if missing:
@@ -280,7 +361,7 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
             f"missing column(s) {', '.join(missing)}; expected columns {expected}",
             header_line,
         )
-        bad = True
+        good = False
     for col in extra:
         out.add(
             fname,
@@ -288,27 +369,8 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
             header_line,
             col or "''",
         )
-        bad = True
-    if bad:
-        return None
-    rows, lines = [], []
-    for row in reader:
-        if not any(cell.strip() for cell in row):
-            continue
-        if len(row) != len(header):
-            out.add(
-                fname,
-                f"has {len(row)} fields, expected {len(header)} (one per header column)",
-                reader.line_num,
-            )
-            continue
-        rows.append([cell.strip() for cell in row])
-        lines.append(reader.line_num)
-    if not rows and not out.has(fname):
-        out.add(fname, f"has a header but no data rows; expected rows with columns {expected}")
-        return None
-    frame = pd.DataFrame(rows, columns=header, dtype=object)
-    return frame, np.asarray(lines, dtype=int)
+        good = False
+    return good
 
 
 def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Collector):
@@ -322,7 +384,13 @@ def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Coll
         if col in spec.text:
             empty = (raw == "").to_numpy()
             for i in np.flatnonzero(empty):
-                out.add(fname, "missing value (empty cell); expected an identifier", lines[i], col)
+                out.add(
+                    fname,
+                    "missing value (empty cell); expected an identifier",
+                    lines[i],
+                    col,
+                    kind="empty",
+                )
             ok &= ~empty
             typed[col] = raw.to_numpy(dtype=object)
             continue
@@ -332,37 +400,45 @@ def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Coll
         for i in np.flatnonzero(~np.isfinite(values)):
             cell = raw.iloc[i]
             if cell == "":
-                msg = f"missing value (empty cell); expected a number{unit}"
+                kind, msg = "empty", f"missing value (empty cell); expected a number{unit}"
             elif cell.lower() in _NAN_WORDS:
+                kind = "nan"
                 msg = f"NaN/missing marker {cell!r} is not allowed; expected a number{unit}"
             elif np.isinf(values[i]):
-                msg = f"infinite value {cell!r}; expected a finite number{unit}"
+                kind, msg = "inf", f"infinite value {cell!r}; expected a finite number{unit}"
             elif _DECIMAL_COMMA.match(cell):
+                kind = "comma"
                 msg = (
                     f"non-numeric value {cell!r} (decimal comma?); expected a number{unit} "
-                    "with a decimal point"
+                    f"with a decimal point; the file {EUROPEAN}"
                 )
             else:
-                msg = f"non-numeric value {cell!r}; expected a number{unit}"
-            out.add(fname, msg, lines[i], col)
+                kind, msg = "text", f"non-numeric value {cell!r}; expected a number{unit}"
+            out.add(fname, msg, lines[i], col, kind=kind)
             ok[i] = False
         finite = np.isfinite(values)
         if col in spec.integer:
             frac = finite & (np.abs(values - np.round(values)) > 1e-9)
             for i in np.flatnonzero(frac):
                 out.add(
-                    fname, f"{raw.iloc[i]!r} is not an integer; expected an integer", lines[i], col
+                    fname,
+                    f"{raw.iloc[i]!r} is not an integer; expected an integer",
+                    lines[i],
+                    col,
+                    kind="integer",
                 )
             ok &= ~frac
         if limit is not None:
             inside = limit.contains(values)
             for i in np.flatnonzero(finite & ~inside):
+                hint = _hint(col, values[i])
                 out.add(
                     fname,
                     f"value {raw.iloc[i]} is outside the physical range; expected "
-                    f"{col} in {limit.describe()}" + _hint(col, values[i]),
+                    f"{col} in {limit.describe()}" + hint,
                     lines[i],
                     col,
+                    kind="range" + hint,
                 )
             ok &= inside | ~finite
         typed[col] = values
@@ -433,30 +509,62 @@ def _check_runs(runs, lines, out: _Collector) -> None:
             )
 
 
+def run_spans(runs: pd.DataFrame, pol: pd.DataFrame) -> dict[str, tuple[float, float, str]]:
+    """Time span ``(start, end, why)`` (h) of every run: where its ``t_h`` must lie.
+
+    A run starts at its ``start_h`` and ends where the next run in ``seq`` order starts.
+    The last run ends at the later of ``start_h + D`` (``D``: the longest time between
+    two consecutive run starts) and ``t~ + 10 n dt`` (``t~``: the median of its ``t_h``,
+    ``n`` its points, ``dt`` the median step between them): ten times its own duration
+    past its middle, so one mistyped hour (9999 in a 92 h campaign) stands out. When
+    the runs do not start in ``seq`` order (reported for runs.csv) only the start bounds.
+    """
+    start = runs["start_h"].to_numpy(dtype=float)
+    order = np.argsort(runs["seq"].to_numpy(dtype=float), kind="stable")
+    ids = runs["run_id"].to_numpy()
+    gaps = np.diff(start[order])
+    longest = float(np.nanmax(gaps)) if len(gaps) and np.isfinite(gaps).any() else 0.0
+    spans = {}
+    if (gaps < 0).any():  # runs out of time order (a runs.csv problem): bound by start only
+        return {r: (start[i], np.inf, "") for i, r in enumerate(ids)}
+    for k, i in enumerate(order):
+        if k + 1 < len(order):
+            nxt = order[k + 1]
+            spans[ids[i]] = (start[i], start[nxt], f"the start of the next run {ids[nxt]!r}")
+            continue
+        t = np.sort(pol.loc[pol["run_id"] == ids[i], "t_h"].to_numpy(dtype=float))
+        t = t[np.isfinite(t)]
+        steps = np.diff(t)
+        own = 10 * len(t) * float(np.median(steps)) if len(steps) else 0.0
+        middle = float(np.median(t)) if len(t) else start[i]
+        end = max(start[i] + longest, middle + own)
+        spans[ids[i]] = (start[i], end, "the end of the last run (start_h + longest run)")
+    return spans
+
+
 def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector) -> None:
     fname = TABLES["polarization"].filename
-    known = {} if runs is None else dict(zip(runs["run_id"], zip(runs["start_h"], run_lines)))
-    if runs is not None:
-        for run_id, t_h, line, ok in zip(pol["run_id"], pol["t_h"], pol_lines, pol_ok, strict=True):
-            if run_id == "":
-                continue
-            if run_id not in known:
-                out.add(
-                    fname, f"point of unknown run {run_id!r}; it is not in runs.csv", line, "run_id"
-                )
-            elif ok and np.isfinite(known[run_id][0]) and t_h < known[run_id][0] - 1e-9:
-                out.add(
-                    fname,
-                    f"t_h {t_h:g} is before the start of run {run_id!r} (start_h "
-                    f"{known[run_id][0]:g} on runs.csv line {known[run_id][1]}); expected "
-                    "t_h >= start_h",
-                    line,
-                    "t_h",
-                )
-    counts = pol.groupby("run_id", sort=False).size()
-    where = pd.Series(pol_lines).groupby(pol["run_id"].to_numpy(), sort=False).agg(list)
     if runs is None:
         return
+    known = dict(zip(runs["run_id"], run_lines))
+    usable = pol_ok.copy()
+    for k, (run_id, line) in enumerate(zip(pol["run_id"], pol_lines, strict=True)):
+        if run_id != "" and run_id not in known:
+            out.add(
+                fname,
+                f"point of unknown run {run_id!r}; it is not in runs.csv",
+                line,
+                "run_id",
+                kind=f"unknown run {run_id}",
+            )
+            usable[k] = False
+    _check_duplicates(pol, pol_lines, usable, out)
+    if np.isfinite(runs["start_h"].to_numpy(dtype=float)).all() and len(set(runs["seq"])) == len(
+        runs
+    ):
+        _check_times(pol, pol_lines, usable, run_spans(runs, pol.loc[usable]), known, out)
+    counts = pol.groupby("run_id", sort=False).size()
+    where = pd.Series(pol_lines).groupby(pol["run_id"].to_numpy(), sort=False).agg(list)
     for run_id, run_line in zip(runs["run_id"], run_lines, strict=True):
         n = int(counts.get(run_id, 0))
         if n < MIN_POINTS_PER_RUN:
@@ -467,6 +575,75 @@ def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector
                 f"expected at least {MIN_POINTS_PER_RUN} points per run",
                 column="run_id",
             )
+
+
+def _check_duplicates(pol, pol_lines, usable, out: _Collector) -> None:
+    """Points repeating another's run_id, t_h and j_A_cm2 (exact duplicate rows included)."""
+    fname = TABLES["polarization"].filename
+    key = ["run_id", "t_h", "j_A_cm2"]
+    rows = pol.loc[usable]
+    repeated = rows.duplicated(key, keep="first").to_numpy()
+    if not repeated.any():
+        return
+    lines = pol_lines[usable]
+    first = {}
+    for k, row in enumerate(rows[key].itertuples(index=False)):
+        if not repeated[k]:
+            first.setdefault(tuple(row), k)
+            continue
+        f = first[tuple(row)]
+        same = rows.iloc[k].equals(rows.iloc[f])
+        what = "exact duplicate of line" if same else "same run_id, t_h and j_A_cm2 as line"
+        out.add(
+            fname,
+            f"duplicate point: {what} {lines[f]} (run {row[0]!r}, t_h {row[1]:g}, "
+            f"j {row[2]:g}); each point must be measured once: remove one of them",
+            lines[k],
+            kind="duplicate",
+        )
+    usable[np.flatnonzero(usable)[repeated]] = False
+
+
+def _check_times(pol, pol_lines, usable, spans, run_lines, out: _Collector) -> None:
+    """``t_h`` within its run's span (:func:`run_spans`) and rising along the run."""
+    fname = TABLES["polarization"].filename
+    previous: dict[str, tuple[float, int]] = {}
+    for run_id, t_h, line, ok in zip(pol["run_id"], pol["t_h"], pol_lines, usable, strict=True):
+        if not ok:
+            continue
+        start, end, why = spans[run_id]
+        where = f"run {run_id!r} (start_h {start:g} on runs.csv line {run_lines[run_id]})"
+        if t_h < start - 1e-9:
+            out.add(
+                fname,
+                f"t_h {t_h:g} is before the start of {where}; expected t_h >= start_h",
+                line,
+                "t_h",
+                kind="before start",
+            )
+            continue
+        if t_h > end + 1e-9:
+            out.add(
+                fname,
+                f"t_h {t_h:g} is after {why} at {end:g} h, outside {where}; a mistyped "
+                "time? expected t_h within its run",
+                line,
+                "t_h",
+                kind="after end",
+            )
+            continue
+        if run_id in previous and not t_h > previous[run_id][0]:
+            out.add(
+                fname,
+                f"t_h {t_h:g} of run {run_id!r} does not rise (previous point of the run: "
+                f"t_h {previous[run_id][0]:g} on line {previous[run_id][1]}); expected the "
+                "points of a run in time order",
+                line,
+                "t_h",
+                kind="not rising",
+            )
+            continue
+        previous[run_id] = (t_h, line)
 
 
 def _check_steps(steps, step_lines, resp, resp_lines, resp_ok, out: _Collector) -> None:
@@ -539,15 +716,13 @@ def _read_cell(path: Path, out: _Collector) -> dict | None:
         )
         return None
     try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8-sig"))
+        doc = load_yaml(path)
     except UnicodeDecodeError as err:
         out.add(CELL_FILE, f"not UTF-8 text ({err.reason}); expected a YAML file")
         return None
     except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
         reason = getattr(err, "problem", None) or str(err)
-        out.add(CELL_FILE, f"not valid YAML ({reason})", line)
+        out.add(CELL_FILE, f"not valid YAML ({reason})", yaml_error_line(err))
         return None
     if doc is None:
         out.add(CELL_FILE, "the file is empty; expected a YAML mapping with active_area_cm2")
@@ -623,12 +798,13 @@ def load_raw(raw_dir: str | Path) -> RawData:
             None if resp is None else resp[2],
             out,
         )
-    if out.problems:
-        order = {name: i for i, name in enumerate(RAW_FILES)}
-        problems = sorted(
-            out.problems, key=lambda p: (order.get(p.file, -1), p.line is not None, p.line or 0)
-        )
-        raise RawDataError(problems, raw_dir, out.omitted())
+    warnings: list[str] = []
+    if pol is not None and not out.has(TABLES["polarization"].filename):
+        good_cell = cell if cell is not None and not out.has(CELL_FILE) else {}
+        warnings = check_curves(pol[0], pol[1], good_cell, out.add)
+    problems, omitted = out.finish({name: i for i, name in enumerate(RAW_FILES)})
+    if problems:
+        raise RawDataError(problems, raw_dir, omitted)
     return RawData(
         runs=parsed["runs"][0],
         polarization=parsed["polarization"][0],
@@ -637,6 +813,7 @@ def load_raw(raw_dir: str | Path) -> RawData:
         step_response=parsed["step_response"][0],
         cell=dict(cell),
         raw_dir=raw_dir,
+        warnings=warnings,
     )
 
 
@@ -682,7 +859,7 @@ def summarize(raw: RawData) -> dict:
     per_purpose = {p: int((runs["purpose"] == p).sum()) for p in PURPOSES}
     points = raw.points_per_run()
     ocv_runs = sorted({str(r) for r in pol.loc[pol["j_A_cm2"] == 0.0, "run_id"]})
-    warnings = []
+    warnings = list(raw.warnings)
     for purpose, n in per_purpose.items():
         if n == 0:
             warnings.append(f"runs.csv: no runs of purpose {purpose!r}")

@@ -13,7 +13,8 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
+
+from dmfcflow.data.readers import load_yaml
 
 K_NAMES: tuple[str, ...] = tuple(f"k{i}" for i in range(1, 25))
 PARAMETER_NAMES: tuple[str, ...] = ("V_th_V", *K_NAMES)
@@ -143,14 +144,14 @@ def load_parameter_set(name_or_path: str | Path) -> ModelParameters:
             dict(zip(table["name"], table["value"])), name=path.stem, citation=str(path)
         )
     if path.suffix.lower() in (".yaml", ".yml") and path.exists():
-        return _from_document(yaml.safe_load(path.read_text()), str(path))
+        return _from_document(load_yaml(path), str(path))
     shipped = resources.files("dmfcflow") / "model" / "parameter_sets" / f"{name_or_path}.yaml"
     if not shipped.is_file():
         raise FileNotFoundError(
             f"no parameter set {str(name_or_path)!r}: not a file, and not one of the "
             f"shipped sets {shipped_parameter_sets()}"
         )
-    return _from_document(yaml.safe_load(shipped.read_text()), str(name_or_path))
+    return _from_document(load_yaml(shipped, shipped.read_text()), str(name_or_path))
 
 
 def published_parameters() -> ModelParameters:
