@@ -17,9 +17,11 @@ from dmfcflow.data.rawdata import (
     RAW_FILES,
     TABLES,
     RawDataError,
+    check_config_against_data,
     format_summary,
     limits_table,
     load_raw,
+    run_spans,
     summarize,
 )
 
@@ -493,3 +495,217 @@ def test_shipped_raw_data_is_valid():
     assert runs.loc["D02", "F_A_sccm"] == pytest.approx(125.5, abs=1e-12)  # as printed
     assert min(summary["polarization"]["points_per_run"].values()) >= 3
     assert summary["warnings"] == []
+
+
+# --- issue 14: raw data that passed validation but should not -------------------------
+
+
+def test_exact_duplicate_row_is_rejected(raw_dir, raw_edit):
+    raw_edit.insert_line("polarization.csv", 5, raw_edit.lines("polarization.csv")[3])
+    err = expect_error(raw_dir)
+    (p,) = find(err, "polarization.csv", 5, None, "duplicate point: exact duplicate of line 4")
+    assert "run 'G01', t_h 0.3, j 0.02" in p.message
+    assert len(err.problems) == 1  # not also "t_h does not rise"
+
+
+def test_repeated_point_with_other_voltage_is_rejected(raw_dir, raw_edit):
+    raw_edit.append_line("polarization.csv", "R2,12.60,0.06,0.2999,828")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 56, None, "same run_id, t_h and j_A_cm2 as line 55")
+
+
+def test_run_spans_follow_the_next_start_and_bound_the_last_run(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    spans = run_spans(raw.runs, raw.polarization)
+    assert spans["G01"][:2] == (0.0, 1.5)  # until D01 starts
+    start, end, _ = spans["R2"]  # last: max(12 + 1.5, median 12.35 + 10 * 6 * 0.1 h)
+    assert start == 12.0 and end == pytest.approx(18.35)
+
+
+@pytest.mark.parametrize(
+    ("line", "fragment"),
+    [(55, "after the end of the last run"), (13, "after the start of the next run 'D02'")],
+)
+def test_mistyped_time_is_outside_its_run(raw_dir, raw_edit, line, fragment):
+    raw_edit.set("polarization.csv", line, "t_h", "9999")  # in a 12.6 h campaign
+    err = expect_error(raw_dir)
+    (p,) = find(err, "polarization.csv", line, "t_h", "t_h 9999", fragment)
+    assert len(err.problems) == 1  # the next point is not also "not rising"
+
+
+def test_times_must_rise_along_a_run(raw_dir, raw_edit):
+    raw_edit.set("polarization.csv", 4, "t_h", "0.15")  # after 0.20 on line 3
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 4, "t_h", "t_h 0.15 of run 'G01' does not rise", "line 3")
+
+
+def test_run_all_at_open_circuit_is_rejected(raw_dir, raw_edit):
+    for line in raw_edit.lines_of("polarization.csv", "run_id", "D03"):
+        raw_edit.set("polarization.csv", line, "j_A_cm2", "0")
+    err = expect_error(raw_dir)
+    find(err, "polarization.csv", 26, "j_A_cm2", "run 'D03': all 6 points are at j = 0")
+
+
+def test_curve_rising_with_current_is_rejected(raw_dir, raw_edit):
+    lines = raw_edit.lines_of("polarization.csv", "run_id", "D02")
+    volts = [raw_edit.get("polarization.csv", x, "V_V") for x in lines]
+    for line, v in zip(lines, reversed(volts), strict=True):  # V rises with j
+        raw_edit.set("polarization.csv", line, "V_V", v)
+    err = expect_error(raw_dir)
+    (p,) = find(err, "polarization.csv", 19, "V_V", "run 'D02': the voltage rises", "swapped")
+    assert "the whole curve rises" in p.message
+
+
+def test_local_rise_beyond_noise_is_a_recorded_warning(raw_dir, raw_edit):
+    raw_edit.set("polarization.csv", 23, "V_V", "0.6000")  # R1 at 0.03: above 0.02's 0.4990
+    raw = load_raw(raw_dir)
+    (w,) = [w for w in summarize(raw)["warnings"] if "rises" in w]
+    assert "run 'R1'" in w and "by 101 mV" in w and "(line 23)" in w and "accepted" in w
+
+
+def test_currents_in_ampere_are_a_recorded_warning(raw_dir, raw_edit):
+    raw_edit.write("cell.yaml", "active_area_cm2: 25\n")
+    for line in range(2, 56):  # currents of a 25 cm2 cell in A, written as A/cm2
+        j = float(raw_edit.get("polarization.csv", line, "j_A_cm2"))
+        raw_edit.set("polarization.csv", line, "j_A_cm2", f"{25 * j:g}")
+    warnings = summarize(load_raw(raw_dir))["warnings"]
+    (w,) = [w for w in warnings if "power density" in w]
+    assert "divide it by active_area_cm2 = 25 cm2" in w and "above the 0.2 W/cm2" in w
+
+
+@pytest.mark.parametrize(("value", "fragment"), [("0", "co2_ppm is zero"), ("900", "900 ppm")])
+def test_constant_co2_is_rejected(raw_dir, raw_edit, value, fragment):
+    for line in range(2, 56):
+        raw_edit.set("polarization.csv", line, "co2_ppm", value)
+    err = expect_error(raw_dir)
+    (p,) = find(err, "polarization.csv", 2, "co2_ppm", fragment, "on every row (54 rows)")
+    assert "leave the column out" in p.message
+
+
+def test_co2_constant_along_a_run_is_a_recorded_warning(raw_dir, raw_edit):
+    for line in raw_edit.lines_of("polarization.csv", "run_id", "V1"):
+        raw_edit.set("polarization.csv", line, "co2_ppm", "1000")
+    warnings = summarize(load_raw(raw_dir))["warnings"]
+    assert any("co2_ppm does not change along 1 run(s): V1" in w for w in warnings)
+
+
+def test_cell_yaml_duplicate_key_is_rejected(raw_dir, raw_edit):
+    raw_edit.write("cell.yaml", "active_area_cm2: 9.48\nmembrane: N117\nactive_area_cm2: 5\n")
+    err = expect_error(raw_dir)
+    (p,) = find(err, "cell.yaml", 3, None, "duplicate key 'active_area_cm2'", "line 1")
+
+
+def test_unterminated_quote_names_its_line(raw_dir, raw_edit):
+    raw_edit.set("runs.csv", 4, "run_id", '"D02')
+    err = expect_error(raw_dir)
+    (p,) = find(err, "runs.csv", 4, None, "unterminated quote", "file ends on line 10")
+
+
+def test_semicolon_export_is_explained(raw_dir, raw_edit):
+    text = raw_edit.path("hfr.csv").read_text().replace(",", ";").replace(".", ",")
+    raw_edit.write("hfr.csv", text)
+    err = expect_error(raw_dir)
+    (p,) = find(err, "hfr.csv", 1, None, "looks like a European spreadsheet export")
+    assert "use ',' as delimiter and '.' as decimal separator" in p.message
+
+
+def test_unquoted_decimal_commas_are_explained(raw_dir, raw_edit):
+    raw_edit.write("hfr.csv", "T_K,asr_ohm_cm2,t_h\n323,0,25,1\n")
+    err = expect_error(raw_dir)
+    find(err, "hfr.csv", 2, None, "has 4 fields, expected 3", "European spreadsheet export")
+
+
+def test_field_over_the_csv_size_limit_names_its_line(raw_dir, raw_edit):
+    raw_edit.set("steps.csv", 2, "step_id", "S" * 200_000)
+    err = expect_error(raw_dir)
+    find(err, "steps.csv", 2, None, "longer than the CSV field-size limit")
+
+
+def test_wrong_unit_column_is_one_line_with_a_count(raw_dir, raw_edit):
+    for line in range(2, 56):  # every voltage in mV
+        v = float(raw_edit.get("polarization.csv", line, "V_V"))
+        raw_edit.set("polarization.csv", line, "V_V", f"{1000 * v:g}")
+    err = expect_error(raw_dir)
+    (p,) = err.problems
+    assert p.count == 54 and p.lines == (2, 3, 4, 5, 6)
+    assert str(err).count("\n") == 1  # header line + one problem line
+    assert (
+        "looks like mV" in p.message
+        and "53 more row(s) like it; lines 2, 3, 4, 5, 6, ..." in str(err)
+    )
+
+
+# --- config values only the data can bound -------------------------------------------
+
+BOUNDS = {
+    "T_K": [298, 333],
+    "C_M_mol_L": [0.25, 2.0],
+    "F_M_ccm": [3.5, 5.5],
+    "F_A_sccm": [81.2, 125.5],
+}
+
+
+def test_config_within_the_data_passes_and_is_recorded(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    record = check_config_against_data(raw, BOUNDS, ["design", "degradation"], 0.0)
+    assert record["extrapolation"] == {} and record["warnings"] == []
+    assert record["campaign_h"] == [0.0, 12.6] and record["allow_extrapolation"] is False
+
+
+def test_reference_time_outside_the_campaign_is_an_error(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    with pytest.raises(ValueError, match=r"degradation.reference_time_h: 100000 h is outside"):
+        check_config_against_data(raw, BOUNDS, ["design", "degradation"], 1e5)
+
+
+def test_bounds_beyond_the_training_runs_are_an_error_unless_allowed(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    wide = BOUNDS | {"C_M_mol_L": [0.25, 10.0]}
+    with pytest.raises(ValueError, match=r"bounds.C_M_mol_L: \[0.25, 10\] reaches beyond"):
+        check_config_against_data(raw, wide, ["design", "degradation"], 0.0)
+    record = check_config_against_data(raw, wide, ["design", "degradation"], 0.0, True)
+    assert record["extrapolation"] == {
+        "C_M_mol_L": {"bounds": [0.25, 10.0], "data_range": [0.25, 2.0]}
+    }
+    assert "allow_extrapolation" in record["warnings"][0]
+
+
+def test_factor_constant_in_the_training_runs_is_not_a_bound_error(raw_fixture_dir):
+    raw = load_raw(raw_fixture_dir)
+    record = check_config_against_data(raw, BOUNDS | {"T_K": [290, 350]}, ["degradation"], 0.0)
+    assert "T_K" in record["constant_factors"] and "T_K" not in record["extrapolation"]
+
+
+def test_validation_marker_records_warnings_and_extrapolation(raw_dir, raw_edit, tmp_path):
+    import logging
+    import runpy
+    from types import SimpleNamespace
+
+    root = logging.getLogger()
+    handlers, level = root.handlers[:], root.level
+    raw_edit.set("polarization.csv", 23, "V_V", "0.6000")  # accepted, with a warning
+    output = tmp_path / "results" / "validated" / "raw_data.json"
+    checks = {
+        "bounds": BOUNDS | {"C_M_mol_L": [0.25, 10.0]},
+        "train_purposes": ["design", "degradation"],
+        "reference_time_h": 0.0,
+        "allow_extrapolation": True,
+    }
+    fake = SimpleNamespace(
+        input=[str(raw_dir / name) for name in RAW_FILES],
+        output=[str(output)],
+        params=SimpleNamespace(raw_dir=str(raw_dir), config_checks=checks),
+        log=[str(tmp_path / "validate.log")],
+    )
+    script = Path(__file__).resolve().parents[1] / "workflow" / "scripts" / "validate_raw.py"
+    try:
+        runpy.run_path(str(script), init_globals={"snakemake": fake})
+    finally:
+        root.handlers[:] = handlers
+        root.setLevel(level)
+    marker = json.loads(output.read_text())
+    assert marker["config_checks"]["allow_extrapolation"] is True
+    assert set(marker["config_checks"]["extrapolation"]) == {"C_M_mol_L"}
+    assert any("run 'R1'" in w for w in marker["warnings"])
+    assert any("bounds.C_M_mol_L" in w for w in marker["warnings"])
+    assert "warning: polarization.csv" in (tmp_path / "validate.log").read_text()

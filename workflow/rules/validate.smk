@@ -16,6 +16,13 @@ rule validate_raw_data:
         # the folder of the inputs (config raw_dir), derived from them so that the
         # rule also works without a shared file system
         raw_dir=lambda wildcards, input: str(Path(input[0]).parent),
+        # config values that only the data can bound (rawdata.check_config_against_data)
+        config_checks={
+            "bounds": config["bounds"],
+            "train_purposes": config["fit"]["train_purposes"],
+            "reference_time_h": config["degradation"]["reference_time_h"],
+            "allow_extrapolation": config["allow_extrapolation"],
+        },
     script:
         "../scripts/validate_raw.py"
 

@@ -2,7 +2,12 @@
 
 import logging
 
-from dmfcflow.data.rawdata import format_summary, load_raw, summarize
+from dmfcflow.data.rawdata import (
+    check_config_against_data,
+    format_summary,
+    load_raw,
+    summarize,
+)
 from dmfcflow.workflow_support import run, write_json
 
 
@@ -10,6 +15,10 @@ def main(snakemake):
     raw_dir = snakemake.params.raw_dir
     raw = load_raw(raw_dir)
     summary = summarize(raw)
+    checks = getattr(snakemake.params, "config_checks", None)
+    if checks is not None:  # config values only the data can bound (and flags)
+        summary["config_checks"] = check_config_against_data(raw, **checks)
+        summary["warnings"] += summary["config_checks"]["warnings"]
     logging.getLogger("dmfcflow.validate").info("%s", format_summary(summary))
     write_json(summary, snakemake.output[0])
 

@@ -23,11 +23,16 @@ RISE_FLOOR_V = 0.010
 MAX_POWER_W_CM2 = 0.2
 
 
-def noise_sigma_V(v: np.ndarray) -> float:
-    """Robust voltage-noise estimate of a curve sorted by j (V): MAD of 2nd differences."""
-    if len(v) < 4:
+def noise_sigma_V(curves) -> float:
+    """Robust voltage-noise estimate (V) from curves sorted by j, pooled over the runs.
+
+    The second differences of a smooth curve sampled densely are noise, with variance
+    6 sigma^2; their MAD (pooled, so that one bad point does not set it) estimates sigma.
+    On sparse curves the curvature inflates it, which only makes the check lenient.
+    """
+    d2 = np.concatenate([np.diff(v, 2) for v in curves if len(v) >= 3] or [np.zeros(0)])
+    if not len(d2):
         return 0.0
-    d2 = np.diff(v, 2)
     return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0))
 
 
@@ -36,7 +41,7 @@ def _lines(lines: np.ndarray) -> str:
     return f"lines {shown}{', ...' if len(lines) > 5 else ''}"
 
 
-def _check_run(run_id, j, v, lines, add, warnings: list[str]) -> None:
+def _check_run(run_id, j, v, lines, sigma, add, warnings: list[str]) -> None:
     """One run's curve: more than one current density, V not rising with j."""
     if np.unique(j).size == 1:
         add(
@@ -52,7 +57,7 @@ def _check_run(run_id, j, v, lines, add, warnings: list[str]) -> None:
     lowest = np.minimum.accumulate(v)
     rise = v[1:] - lowest[:-1]
     k = int(np.argmax(rise)) + 1
-    allowed = max(RISE_SIGMAS * noise_sigma_V(v), RISE_FLOOR_V)
+    allowed = max(RISE_SIGMAS * sigma, RISE_FLOOR_V)
     if rise[k - 1] <= allowed:
         return
     i = int(np.flatnonzero(v[:k] == lowest[k - 1])[0])
@@ -122,9 +127,12 @@ def check_curves(pol: pd.DataFrame, lines: np.ndarray, cell: dict, add) -> list[
     groups = pd.Series(np.arange(len(pol))).groupby(pol["run_id"].to_numpy(), sort=True)
     j_all = pol["j_A_cm2"].to_numpy(dtype=float)
     v_all = pol["V_V"].to_numpy(dtype=float)
-    for run_id, idx in groups:
-        idx = idx.to_numpy()
-        _check_run(run_id, j_all[idx], v_all[idx], lines[idx], add, warnings)
+    members = {run_id: idx.to_numpy() for run_id, idx in groups}
+    sigma = noise_sigma_V(
+        v_all[idx[np.argsort(j_all[idx], kind="stable")]] for idx in members.values()
+    )
+    for run_id, idx in members.items():
+        _check_run(run_id, j_all[idx], v_all[idx], lines[idx], sigma, add, warnings)
     if "co2_ppm" in pol.columns:
         _check_co2(pol, lines, add, warnings)
     _check_power(pol, lines, cell, warnings)
