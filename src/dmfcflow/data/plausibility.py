@@ -14,9 +14,8 @@ import numpy as np
 import pandas as pd
 
 FILE = "polarization.csv"
-# A local rise of V with j is "beyond noise" above this many noise sigmas, and above
+# A rise of V with j is "beyond noise" above noise_allowance_V(sigma, n), and above
 # RISE_FLOOR_V in any case (V).
-RISE_SIGMAS = 5.0
 RISE_FLOOR_V = 0.010
 # Peak power density j*V above which the currents look like A rather than A/cm2
 # (W/cm2); air-fed DMFCs deliver around 0.1 W/cm2 at best.
@@ -34,6 +33,15 @@ def noise_sigma_V(curves) -> float:
     if not len(d2):
         return 0.0
     return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0))
+
+
+def noise_allowance_V(sigma: float, n: int) -> float:
+    """Largest rise of V with j that noise alone explains on a curve of ``n`` points (V).
+
+    The largest difference between two of n Gaussian samples, the range, is about
+    ``2 sigma sqrt(2 ln n)``; two sigmas more keep a falling curve's noise clear of it.
+    """
+    return max(sigma * (2.0 * np.sqrt(2.0 * np.log(max(n, 2))) + 2.0), RISE_FLOOR_V)
 
 
 def _lines(lines: np.ndarray) -> str:
@@ -57,7 +65,7 @@ def _check_run(run_id, j, v, lines, sigma, add, warnings: list[str]) -> None:
     lowest = np.minimum.accumulate(v)
     rise = v[1:] - lowest[:-1]
     k = int(np.argmax(rise)) + 1
-    allowed = max(RISE_SIGMAS * sigma, RISE_FLOOR_V)
+    allowed = noise_allowance_V(sigma, len(v))
     if rise[k - 1] <= allowed:
         return
     i = int(np.flatnonzero(v[:k] == lowest[k - 1])[0])

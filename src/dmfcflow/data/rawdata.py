@@ -303,11 +303,10 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
     except ReadError as err:
         out.add(fname, err.message, err.line)
         return None
-    nonblank = [k for k, (_, row) in enumerate(records) if any(c.strip() for c in row)]
-    if not nonblank:
+    k = next((k for k, (_, row) in enumerate(records) if any(c.strip() for c in row)), None)
+    if k is None:
         out.add(fname, f"has no header line; expected a header with columns {expected}")
         return None
-    k = nonblank[0]
     header_line, header = records[k][0], [cell.strip() for cell in records[k][1]]
     if _european(header, spec):
         out.add(fname, EUROPEAN, header_line)
@@ -605,45 +604,55 @@ def _check_duplicates(pol, pol_lines, usable, out: _Collector) -> None:
 
 
 def _check_times(pol, pol_lines, usable, spans, run_lines, out: _Collector) -> None:
-    """``t_h`` within its run's span (:func:`run_spans`) and rising along the run."""
+    """``t_h`` within its run's span (:func:`run_spans`) and rising along the run.
+
+    Vectorised (1 Hz logs have millions of rows); rows of one problem are reported as
+    one line, so only the first row's message is spelled out.
+    """
     fname = TABLES["polarization"].filename
-    previous: dict[str, tuple[float, int]] = {}
-    for run_id, t_h, line, ok in zip(pol["run_id"], pol["t_h"], pol_lines, usable, strict=True):
-        if not ok:
-            continue
-        start, end, why = spans[run_id]
-        where = f"run {run_id!r} (start_h {start:g} on runs.csv line {run_lines[run_id]})"
-        if t_h < start - 1e-9:
-            out.add(
-                fname,
-                f"t_h {t_h:g} is before the start of {where}; expected t_h >= start_h",
-                line,
-                "t_h",
-                kind="before start",
+    rows = np.flatnonzero(usable)
+    run = pol["run_id"].to_numpy()[rows]
+    t = pol["t_h"].to_numpy(dtype=float)[rows]
+    lines = pol_lines[rows]
+    start = np.array([spans[r][0] for r in run], dtype=float)
+    end = np.array([spans[r][1] for r in run], dtype=float)
+    before = t < start - 1e-9
+    after = ~before & (t > end + 1e-9)
+    inside = pd.Series(np.where(before | after, -np.inf, t))
+    previous = inside.groupby(run).cummax().groupby(run).shift(1).to_numpy()
+    falling = ~before & ~after & (t <= previous)
+
+    def where(k):
+        r = run[k]
+        return f"run {r!r} (start_h {spans[r][0]:g} on runs.csv line {run_lines[r]})"
+
+    for k in np.flatnonzero(before):
+        out.add(
+            fname,
+            f"t_h {t[k]:g} is before the start of {where(k)}; expected t_h >= start_h",
+            lines[k],
+            "t_h",
+            kind="before start",
+        )
+    for k in np.flatnonzero(after):
+        out.add(
+            fname,
+            f"t_h {t[k]:g} is after {spans[run[k]][2]} at {end[k]:g} h, outside {where(k)}; "
+            "a mistyped time? expected t_h within its run",
+            lines[k],
+            "t_h",
+            kind="after end",
+        )
+    for n, k in enumerate(np.flatnonzero(falling)):
+        message = ""
+        if n == 0:
+            earlier = np.flatnonzero((run[:k] == run[k]) & (t[:k] == previous[k]))
+            message = (
+                f"t_h {t[k]:g} of run {run[k]!r} does not rise (previous point of the run: "
+                f"t_h {previous[k]:g} on line {lines[earlier[-1]]}); expected the points "
+                "of a run in time order"
             )
-            continue
-        if t_h > end + 1e-9:
-            out.add(
-                fname,
-                f"t_h {t_h:g} is after {why} at {end:g} h, outside {where}; a mistyped "
-                "time? expected t_h within its run",
-                line,
-                "t_h",
-                kind="after end",
-            )
-            continue
-        if run_id in previous and not t_h > previous[run_id][0]:
-            out.add(
-                fname,
-                f"t_h {t_h:g} of run {run_id!r} does not rise (previous point of the run: "
-                f"t_h {previous[run_id][0]:g} on line {previous[run_id][1]}); expected the "
-                "points of a run in time order",
-                line,
-                "t_h",
-                kind="not rising",
-            )
-            continue
-        previous[run_id] = (t_h, line)
+        out.add(fname, message, lines[k], "t_h", kind="not rising")
 
 
 def _check_steps(steps, step_lines, resp, resp_lines, resp_ok, out: _Collector) -> None:

@@ -122,15 +122,12 @@ def csv_records(text: str, source):
     """
     reader = csv.reader(io.StringIO(text), strict=True)
     start = 1
-    while True:
-        try:
-            row = next(reader)
-        except StopIteration:
-            return
-        except csv.Error as err:
-            raise ReadError(source, _csv_reason(str(err), start, reader.line_num), start) from None
-        yield start, row
-        start = reader.line_num + 1
+    try:
+        for row in reader:
+            yield start, row
+            start = reader.line_num + 1
+    except csv.Error as err:
+        raise ReadError(source, _csv_reason(str(err), start, reader.line_num), start) from None
 
 
 def _csv_reason(message: str, start: int, end: int) -> str:
