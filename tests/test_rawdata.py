@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from dmfcflow.config import check_config_against_data
 from dmfcflow.data.rawdata import (
     MAX_PROBLEMS_PER_FILE,
     PHYSICAL_LIMITS,
@@ -17,13 +18,12 @@ from dmfcflow.data.rawdata import (
     RAW_FILES,
     TABLES,
     RawDataError,
-    check_config_against_data,
     format_summary,
     limits_table,
     load_raw,
-    run_spans,
     summarize,
 )
+from dmfcflow.data.timeline import run_spans
 
 
 def expect_error(raw_dir) -> RawDataError:

@@ -126,6 +126,72 @@ def check_config(config: dict, files=()) -> None:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
 
+def check_config_against_data(
+    raw,
+    bounds: dict,
+    train_purposes,
+    reference_time_h: float,
+    allow_extrapolation: bool = False,
+) -> dict:
+    """Config values that only the raw data can bound; raise ``ConfigError`` naming the key.
+
+    ``raw`` is a validated :class:`dmfcflow.data.rawdata.RawData`.
+
+    - ``degradation.reference_time_h`` must lie within the campaign, from the first
+      ``start_h`` to the last ``t_h`` (h): compensating elsewhere extrapolates the
+      degradation trend (paper Sec. 2.2). Not checked without degradation runs.
+    - every decision bound (``bounds.*``) must lie within the factor's range over the
+      training runs (``fit.train_purposes``), unless ``allow_extrapolation``; then each
+      extrapolated bound is recorded and warned about. A factor constant in the
+      training runs is not checked (it cannot be identified, so it is not a decision).
+
+    Returns the record for the validation marker (``extrapolation``: factor -> bounds
+    and data range; ``warnings``).
+    """
+    problems, warnings, extrapolated, constant = [], [], {}, []
+    first = float(raw.runs["start_h"].min())
+    last = float(raw.polarization["t_h"].max())
+    if (raw.runs["purpose"] == "degradation").any() and not first <= reference_time_h <= last:
+        problems.append(
+            f"degradation.reference_time_h: {reference_time_h:g} h is outside the campaign, "
+            f"[{first:g}, {last:g}] h (first start_h in runs.csv to last t_h in "
+            "polarization.csv); compensating to it extrapolates the degradation trend"
+        )
+    train = raw.runs[raw.runs["purpose"].isin(list(train_purposes))]
+    for factor in FACTORS if len(train) else ():
+        low, high = (float(x) for x in bounds[factor])
+        seen = (float(train[factor].min()), float(train[factor].max()))
+        if seen[0] == seen[1]:
+            constant.append(factor)
+            continue
+        tol = 1e-9 * max(abs(seen[0]), abs(seen[1]), 1.0)
+        if low >= seen[0] - tol and high <= seen[1] + tol:
+            continue
+        extrapolated[factor] = {"bounds": [low, high], "data_range": list(seen)}
+        what = (
+            f"bounds.{factor}: [{low:g}, {high:g}] reaches beyond the range of the training "
+            f"runs (fit.train_purposes: {', '.join(train_purposes)}), [{seen[0]:g}, "
+            f"{seen[1]:g}] in runs.csv"
+        )
+        if allow_extrapolation:
+            warnings.append(f"{what}: results there are extrapolated (allow_extrapolation)")
+        else:
+            problems.append(
+                f"{what}; the optimiser would extrapolate the model: narrow the bounds, "
+                "or set allow_extrapolation: true to accept (and flag) it"
+            )
+    if problems:
+        raise ConfigError("configuration does not fit the data:\n  " + "\n  ".join(problems))
+    return {
+        "allow_extrapolation": bool(allow_extrapolation),
+        "extrapolation": extrapolated,
+        "constant_factors": constant,
+        "reference_time_h": float(reference_time_h),
+        "campaign_h": [first, last],
+        "warnings": warnings,
+    }
+
+
 def _rows(schema: dict, prefix: str = ""):
     for key, sub in schema.get("properties", {}).items():
         name = f"{prefix}{key}"

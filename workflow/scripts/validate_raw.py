@@ -2,12 +2,8 @@
 
 import logging
 
-from dmfcflow.data.rawdata import (
-    check_config_against_data,
-    format_summary,
-    load_raw,
-    summarize,
-)
+from dmfcflow.config import check_config_against_data
+from dmfcflow.data.rawdata import format_summary, load_raw, summarize
 from dmfcflow.workflow_support import run, write_json
 
 

@@ -18,7 +18,8 @@ FILE = "polarization.csv"
 # RISE_FLOOR_V in any case (V).
 RISE_FLOOR_V = 0.010
 # Peak power density j*V above which the currents look like A rather than A/cm2
-# (W/cm2); air-fed DMFCs deliver around 0.1 W/cm2 at best.
+# (W/cm2): a plausibility bound for an air-fed DMFC (the shipped campaign peaks at
+# 0.025 W/cm2; as A on its 9.48 cm2 cell it would read 0.24).
 MAX_POWER_W_CM2 = 0.2
 
 

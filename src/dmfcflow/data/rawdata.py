@@ -4,7 +4,10 @@
 the relations between the files, and returns a :class:`RawData`. Anything wrong raises
 :class:`RawDataError`, whose message lists *every* problem found (up to
 ``MAX_PROBLEMS_PER_FILE`` per file), each naming the file, the line as an editor shows
-it (the header is line 1), the column and what was expected.
+it (the header is line 1), the column and what was expected; a problem found on many
+rows is one entry with a count and the first lines. Data that pass but look implausible
+(:mod:`dmfcflow.data.plausibility`) are kept with a warning in ``RawData.warnings``,
+which :func:`summarize` lists.
 
 Files and columns (all required unless marked optional):
 
@@ -40,6 +43,7 @@ import yaml
 
 from dmfcflow.data.plausibility import check_curves
 from dmfcflow.data.readers import ReadError, csv_records, load_yaml, yaml_error_line
+from dmfcflow.data.timeline import check_duplicates, check_times, run_spans
 
 FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 PURPOSES: tuple[str, ...] = ("design", "degradation", "validation", "reference")
@@ -508,39 +512,6 @@ def _check_runs(runs, lines, out: _Collector) -> None:
             )
 
 
-def run_spans(runs: pd.DataFrame, pol: pd.DataFrame) -> dict[str, tuple[float, float, str]]:
-    """Time span ``(start, end, why)`` (h) of every run: where its ``t_h`` must lie.
-
-    A run starts at its ``start_h`` and ends where the next run in ``seq`` order starts.
-    The last run ends at the later of ``start_h + D`` (``D``: the longest time between
-    two consecutive run starts) and ``t~ + 10 n dt`` (``t~``: the median of its ``t_h``,
-    ``n`` its points, ``dt`` the median step between them): ten times its own duration
-    past its middle, so one mistyped hour (9999 in a 92 h campaign) stands out. When
-    the runs do not start in ``seq`` order (reported for runs.csv) only the start bounds.
-    """
-    start = runs["start_h"].to_numpy(dtype=float)
-    order = np.argsort(runs["seq"].to_numpy(dtype=float), kind="stable")
-    ids = runs["run_id"].to_numpy()
-    gaps = np.diff(start[order])
-    longest = float(np.nanmax(gaps)) if len(gaps) and np.isfinite(gaps).any() else 0.0
-    spans = {}
-    if (gaps < 0).any():  # runs out of time order (a runs.csv problem): bound by start only
-        return {r: (start[i], np.inf, "") for i, r in enumerate(ids)}
-    for k, i in enumerate(order):
-        if k + 1 < len(order):
-            nxt = order[k + 1]
-            spans[ids[i]] = (start[i], start[nxt], f"the start of the next run {ids[nxt]!r}")
-            continue
-        t = np.sort(pol.loc[pol["run_id"] == ids[i], "t_h"].to_numpy(dtype=float))
-        t = t[np.isfinite(t)]
-        steps = np.diff(t)
-        own = 10 * len(t) * float(np.median(steps)) if len(steps) else 0.0
-        middle = float(np.median(t)) if len(t) else start[i]
-        end = max(start[i] + longest, middle + own)
-        spans[ids[i]] = (start[i], end, "the end of the last run (start_h + longest run)")
-    return spans
-
-
 def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector) -> None:
     fname = TABLES["polarization"].filename
     if runs is None:
@@ -557,11 +528,12 @@ def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector
                 kind=f"unknown run {run_id}",
             )
             usable[k] = False
-    _check_duplicates(pol, pol_lines, usable, out)
+    check_duplicates(pol, pol_lines, usable, out.add)
     if np.isfinite(runs["start_h"].to_numpy(dtype=float)).all() and len(set(runs["seq"])) == len(
         runs
     ):
-        _check_times(pol, pol_lines, usable, run_spans(runs, pol.loc[usable]), known, out)
+        spans = run_spans(runs, pol.loc[usable])
+        check_times(pol, pol_lines, usable, spans, known, out.add)
     counts = pol.groupby("run_id", sort=False).size()
     where = pd.Series(pol_lines).groupby(pol["run_id"].to_numpy(), sort=False).agg(list)
     for run_id, run_line in zip(runs["run_id"], run_lines, strict=True):
@@ -574,85 +546,6 @@ def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector
                 f"expected at least {MIN_POINTS_PER_RUN} points per run",
                 column="run_id",
             )
-
-
-def _check_duplicates(pol, pol_lines, usable, out: _Collector) -> None:
-    """Points repeating another's run_id, t_h and j_A_cm2 (exact duplicate rows included)."""
-    fname = TABLES["polarization"].filename
-    key = ["run_id", "t_h", "j_A_cm2"]
-    rows = pol.loc[usable]
-    repeated = rows.duplicated(key, keep="first").to_numpy()
-    if not repeated.any():
-        return
-    lines = pol_lines[usable]
-    first = {}
-    for k, row in enumerate(rows[key].itertuples(index=False)):
-        if not repeated[k]:
-            first.setdefault(tuple(row), k)
-            continue
-        f = first[tuple(row)]
-        same = rows.iloc[k].equals(rows.iloc[f])
-        what = "exact duplicate of line" if same else "same run_id, t_h and j_A_cm2 as line"
-        out.add(
-            fname,
-            f"duplicate point: {what} {lines[f]} (run {row[0]!r}, t_h {row[1]:g}, "
-            f"j {row[2]:g}); each point must be measured once: remove one of them",
-            lines[k],
-            kind="duplicate",
-        )
-    usable[np.flatnonzero(usable)[repeated]] = False
-
-
-def _check_times(pol, pol_lines, usable, spans, run_lines, out: _Collector) -> None:
-    """``t_h`` within its run's span (:func:`run_spans`) and rising along the run.
-
-    Vectorised (1 Hz logs have millions of rows); rows of one problem are reported as
-    one line, so only the first row's message is spelled out.
-    """
-    fname = TABLES["polarization"].filename
-    rows = np.flatnonzero(usable)
-    run = pol["run_id"].to_numpy()[rows]
-    t = pol["t_h"].to_numpy(dtype=float)[rows]
-    lines = pol_lines[rows]
-    start = np.array([spans[r][0] for r in run], dtype=float)
-    end = np.array([spans[r][1] for r in run], dtype=float)
-    before = t < start - 1e-9
-    after = ~before & (t > end + 1e-9)
-    inside = pd.Series(np.where(before | after, -np.inf, t))
-    previous = inside.groupby(run).cummax().groupby(run).shift(1).to_numpy()
-    falling = ~before & ~after & (t <= previous)
-
-    def where(k):
-        r = run[k]
-        return f"run {r!r} (start_h {spans[r][0]:g} on runs.csv line {run_lines[r]})"
-
-    for k in np.flatnonzero(before):
-        out.add(
-            fname,
-            f"t_h {t[k]:g} is before the start of {where(k)}; expected t_h >= start_h",
-            lines[k],
-            "t_h",
-            kind="before start",
-        )
-    for k in np.flatnonzero(after):
-        out.add(
-            fname,
-            f"t_h {t[k]:g} is after {spans[run[k]][2]} at {end[k]:g} h, outside {where(k)}; "
-            "a mistyped time? expected t_h within its run",
-            lines[k],
-            "t_h",
-            kind="after end",
-        )
-    for n, k in enumerate(np.flatnonzero(falling)):
-        message = ""
-        if n == 0:
-            earlier = np.flatnonzero((run[:k] == run[k]) & (t[:k] == previous[k]))
-            message = (
-                f"t_h {t[k]:g} of run {run[k]!r} does not rise (previous point of the run: "
-                f"t_h {previous[k]:g} on line {lines[earlier[-1]]}); expected the points "
-                "of a run in time order"
-            )
-        out.add(fname, message, lines[k], "t_h", kind="not rising")
 
 
 def _check_steps(steps, step_lines, resp, resp_lines, resp_ok, out: _Collector) -> None:
@@ -824,72 +717,6 @@ def load_raw(raw_dir: str | Path) -> RawData:
         raw_dir=raw_dir,
         warnings=warnings,
     )
-
-
-def check_config_against_data(
-    raw: RawData,
-    bounds: dict,
-    train_purposes,
-    reference_time_h: float,
-    allow_extrapolation: bool = False,
-) -> dict:
-    """Config values that only the data can bound; raise ``ConfigError`` naming the key.
-
-    - ``degradation.reference_time_h`` must lie within the campaign, from the first
-      ``start_h`` to the last ``t_h`` (h): compensating elsewhere extrapolates the
-      degradation trend (paper Sec. 2.2). Not checked without degradation runs.
-    - every decision bound (``bounds.*``) must lie within the factor's range over the
-      training runs (``fit.train_purposes``), unless ``allow_extrapolation``; then each
-      extrapolated bound is recorded and warned about. A factor constant in the
-      training runs is not checked (it cannot be identified, so it is not a decision).
-
-    Returns the record for the validation marker (``extrapolation``: factor -> bounds
-    and data range; ``warnings``).
-    """
-    from dmfcflow.config import ConfigError
-
-    problems, warnings, extrapolated, constant = [], [], {}, []
-    first = float(raw.runs["start_h"].min())
-    last = float(raw.polarization["t_h"].max())
-    if (raw.runs["purpose"] == "degradation").any() and not first <= reference_time_h <= last:
-        problems.append(
-            f"degradation.reference_time_h: {reference_time_h:g} h is outside the campaign, "
-            f"[{first:g}, {last:g}] h (first start_h in runs.csv to last t_h in "
-            "polarization.csv); compensating to it extrapolates the degradation trend"
-        )
-    train = raw.runs[raw.runs["purpose"].isin(list(train_purposes))]
-    for factor in FACTORS if len(train) else ():
-        low, high = (float(x) for x in bounds[factor])
-        seen = (float(train[factor].min()), float(train[factor].max()))
-        if seen[0] == seen[1]:
-            constant.append(factor)
-            continue
-        tol = 1e-9 * max(abs(seen[0]), abs(seen[1]), 1.0)
-        if low >= seen[0] - tol and high <= seen[1] + tol:
-            continue
-        extrapolated[factor] = {"bounds": [low, high], "data_range": list(seen)}
-        what = (
-            f"bounds.{factor}: [{low:g}, {high:g}] reaches beyond the range of the training "
-            f"runs (fit.train_purposes: {', '.join(train_purposes)}), [{seen[0]:g}, "
-            f"{seen[1]:g}] in runs.csv"
-        )
-        if allow_extrapolation:
-            warnings.append(f"{what}: results there are extrapolated (allow_extrapolation)")
-        else:
-            problems.append(
-                f"{what}; the optimiser would extrapolate the model: narrow the bounds, "
-                "or set allow_extrapolation: true to accept (and flag) it"
-            )
-    if problems:
-        raise ConfigError("configuration does not fit the data:\n  " + "\n  ".join(problems))
-    return {
-        "allow_extrapolation": bool(allow_extrapolation),
-        "extrapolation": extrapolated,
-        "constant_factors": constant,
-        "reference_time_h": float(reference_time_h),
-        "campaign_h": [first, last],
-        "warnings": warnings,
-    }
 
 
 def file_sha256(path: str | Path) -> str:
