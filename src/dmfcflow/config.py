@@ -6,10 +6,12 @@ module checks relations between values and names the offending key.
 
 from __future__ import annotations
 
+from dmfcflow.errors import DmfcflowError
+
 FACTORS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 
 
-class ConfigError(ValueError):
+class ConfigError(DmfcflowError):
     """A configuration value that cannot work; the message names the key."""
 
 

@@ -1,10 +1,13 @@
 """Glue shared by the thin scripts in ``workflow/scripts``.
 
 ``run(snakemake, main)`` sends the job's output to its ``log:`` file, logs progress
-with timestamps, and calls ``main(snakemake)``. A raised ``DmfcflowError`` or any
-``ValueError`` (the package's input errors, e.g. ``RawDataError``, derive from it) ends
-the job with its message on stderr, the traceback in the log, and a non-zero exit;
-Snakemake then removes the job's half-written outputs.
+with timestamps, and calls ``main(snakemake)``. A raised
+:class:`dmfcflow.errors.DmfcflowError` (the base of every package error, e.g.
+``RawDataError``) ends the job with its message, prefixed by the rule name, on stderr
+and in the log, and a non-zero exit; any other ``ValueError`` does the same with its
+traceback in the log. Snakemake then removes the job's half-written outputs. Scripts
+therefore do not wrap package errors; they add context only where the package cannot
+know it (a config key).
 """
 
 from __future__ import annotations
@@ -19,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
+from dmfcflow.errors import DmfcflowError
 
-class DmfcflowError(Exception):
-    """An error whose message is meant for the user (names file/row/column/key)."""
+__all__ = ["DmfcflowError", "run", "write_csv", "write_json"]
 
 
 def _log_path(snakemake):
@@ -30,6 +33,11 @@ def _log_path(snakemake):
         return str(log[0]) if log and len(log) else None
     except (TypeError, IndexError):
         return None
+
+
+def _rule_name(snakemake) -> str:
+    rule = getattr(snakemake, "rule", None)
+    return f"rule {rule}: " if isinstance(rule, str) and rule else ""
 
 
 def run(snakemake, main) -> None:
@@ -44,13 +52,14 @@ def run(snakemake, main) -> None:
     with contextlib.redirect_stdout(stream), contextlib.redirect_stderr(stream):
         try:
             main(snakemake)
-        except (DmfcflowError, ValueError) as err:
+        except ValueError as err:
+            message = f"{_rule_name(snakemake)}{err}"
             logging.getLogger("dmfcflow").error(
-                "%s", err, exc_info=not isinstance(err, DmfcflowError)
+                "%s", message, exc_info=not isinstance(err, DmfcflowError)
             )
             stream.flush()
             if path:
-                print(f"dmfcflow: {err}", file=sys.__stderr__)
+                print(f"dmfcflow: {message}", file=sys.__stderr__)
             sys.exit(1)
         finally:
             stream.flush()

@@ -1,17 +1,16 @@
 # Stages 8-10: efficiency, mechanism (interface methanol) and system-response analyses.
-
-CROSSOVER_MODEL = "results/fit/crossover.json"
+# Paths: common.smk; contents: docs/output_contract.md.
 
 
 rule analysis_efficiency:
     input:
-        curves="results/strategy/{scenario}/curves.csv",
+        curves=CURVES,
         crossover=CROSSOVER_MODEL,
     output:
-        table="results/analysis/{scenario}/efficiency.csv",
-        summary="results/analysis/{scenario}/efficiency_summary.json",
+        table=EFFICIENCY_TABLE,
+        summary=EFFICIENCY_SUMMARY,
         figure=report(
-            "results/analysis/{scenario}/efficiency.png",
+            EFFICIENCY_FIGURE,
             caption="../report/analysis_efficiency.rst",
             category="8 Efficiency",
             subcategory="{scenario}",
@@ -30,14 +29,16 @@ rule analysis_efficiency:
 rule analysis_efficiency_validation:
     input:
         validated=VALIDATED,
-        raw=raw_files(),
+        runs=raw_file("runs"),
+        polarization=raw_file("polarization"),
+        cell=raw_file("cell", "yaml"),
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=CROSSOVER_MODEL,
     output:
-        table="results/analysis/efficiency_validation.csv",
-        summary="results/analysis/efficiency_validation.json",
+        table=EFFICIENCY_VALIDATION_TABLE,
+        summary=EFFICIENCY_VALIDATION_SUMMARY,
         figure=report(
-            "results/analysis/efficiency_validation.png",
+            EFFICIENCY_VALIDATION_FIGURE,
             caption="../report/analysis_efficiency_validation.rst",
             category="8 Efficiency",
             subcategory="validation runs",
@@ -47,8 +48,6 @@ rule analysis_efficiency_validation:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        # the raw folder, derived from the inputs (works without a shared file system)
-        raw_dir=lambda wildcards, input: str(Path(input.raw[0]).parent),
         purposes=config["efficiency"]["measured_purposes"],
         LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
     script:
@@ -58,25 +57,19 @@ rule analysis_efficiency_validation:
 rule analysis_mechanism:
     input:
         bench=BENCH_PARAMETERS,
-        regular=expand(
-            "results/strategy/{{scenario}}/regular_{algorithm}.json",
-            algorithm=ALGORITHMS,
-        ),
-        adaptive=expand(
-            "results/strategy/{{scenario}}/adaptive_{algorithm}.json",
-            algorithm=ALGORITHMS,
-        ),
+        regular=strategy_results(["regular"]),
+        adaptive=strategy_results(["adaptive"]),
     output:
-        table="results/analysis/{scenario}/mechanism.csv",
-        profiles="results/analysis/{scenario}/mechanism_profiles.csv",
+        table=MECHANISM_TABLE,
+        profiles=MECHANISM_PROFILES,
         figure=report(
-            "results/analysis/{scenario}/mechanism.png",
+            MECHANISM_FIGURE,
             caption="../report/analysis_mechanism.rst",
             category="9 Mechanism",
             subcategory="{scenario}",
         ),
         profiles_figure=report(
-            "results/analysis/{scenario}/profiles.png",
+            PROFILES_FIGURE,
             caption="../report/analysis_profiles.rst",
             category="9 Mechanism",
             subcategory="{scenario}",
@@ -96,11 +89,12 @@ rule analysis_mechanism:
 rule analysis_response:
     input:
         validated=VALIDATED,
-        raw=raw_files(),
+        steps=raw_file("steps"),
+        step_response=raw_file("step_response"),
     output:
-        table="results/analysis/response.csv",
+        table=RESPONSE_TABLE,
         figure=report(
-            "results/analysis/response.png",
+            RESPONSE_FIGURE,
             caption="../report/analysis_response.rst",
             category="10 System response",
         ),
@@ -109,8 +103,6 @@ rule analysis_response:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        # the raw folder, derived from the inputs (works without a shared file system)
-        raw_dir=lambda wildcards, input: str(Path(input.raw[0]).parent),
         level_window_s=config["response"]["level_window_s"],
         smooth_s=config["response"]["smooth_s"],
         levels_pct=config["response"]["levels_pct"],
@@ -121,17 +113,16 @@ rule analysis_response:
 
 STAGE_TARGETS["analysis"] = [
     *expand(
-        "results/analysis/{scenario}/{name}",
-        scenario=SCENARIOS,
-        name=[
-            "efficiency.csv",
-            "efficiency_summary.json",
-            "efficiency.png",
-            "mechanism.csv",
-            "mechanism_profiles.csv",
-            "mechanism.png",
-            "profiles.png",
+        [
+            EFFICIENCY_TABLE,
+            EFFICIENCY_SUMMARY,
+            EFFICIENCY_FIGURE,
+            MECHANISM_TABLE,
+            MECHANISM_PROFILES,
+            MECHANISM_FIGURE,
+            PROFILES_FIGURE,
         ],
+        scenario=SCENARIOS,
     ),
     *rules.analysis_efficiency_validation.output,
     *rules.analysis_response.output,

@@ -3,11 +3,11 @@
 
 rule audit_printed_coefficients:
     output:
-        paper_points="results/audit/paper_points.csv",
-        reachability="results/audit/reachability.json",
-        rounding="results/audit/rounding_sensitivity.csv",
+        paper_points=AUDIT_PAPER_POINTS,
+        reachability=AUDIT_REACHABILITY,
+        rounding=AUDIT_ROUNDING,
         figure=report(
-            "results/audit/audit.png",
+            AUDIT_FIGURE,
             caption="../report/audit.rst",
             category="1 Audit",
         ),

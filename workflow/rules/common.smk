@@ -1,4 +1,7 @@
-# Helpers shared by all stage files (configuration checks, paths, targets).
+# Helpers shared by all stage files: configuration checks, the path of every result
+# artifact (defined here once; rules, scripts and notebooks get paths from these), and
+# targets. Contents of the artifacts: docs/output_contract.md.
+import shlex
 from importlib.resources import files
 from pathlib import Path
 
@@ -10,12 +13,78 @@ RAW_DIR = Path(config["raw_dir"])
 RAW_TABLES = ["runs", "polarization", "hfr", "steps", "step_response"]
 SCENARIOS = list(config["scenarios"])
 ALGORITHMS = list(config["optimisation"]["algorithms"])
+STRATEGY_KINDS = ["regular", "adaptive"]
 
-# Marker written by the validation rule; every rule that reads raw data depends on it,
-# so nothing downstream runs on invalid data.
+# ---------------------------------------------------------------------------------------
+# Result paths, one constant per artifact (wildcards: {scenario}, {strategy}, {algorithm})
+# ---------------------------------------------------------------------------------------
+# Stage 1, audit of the printed coefficients
+AUDIT_PAPER_POINTS = "results/audit/paper_points.csv"
+AUDIT_REACHABILITY = "results/audit/reachability.json"
+AUDIT_ROUNDING = "results/audit/rounding_sensitivity.csv"
+AUDIT_FIGURE = "results/audit/audit.png"
+# Stage 2, validation marker: every rule that reads raw data lists it as an input, so
+# nothing downstream runs on invalid data.
 VALIDATED = "results/validated/raw_data.json"
-# The coefficient table every downstream stage uses (fitted or published, per config).
+# Stage 3, degradation compensation
+DEGRADATION_FIT = "results/preprocess/degradation_fit.csv"
+DEGRADATION_SUMMARY = "results/preprocess/degradation_summary.json"
+COMPENSATED = "results/preprocess/polarization_compensated.csv"
+DEGRADATION_FIGURE = "results/preprocess/degradation.png"
+# Stage 4, model fit, crossover sub-model and the active coefficient table (fitted or
+# published, per config) that every downstream stage uses
+FIT_COEFFICIENTS = "results/fit/coefficients.csv"
+FIT_SUMMARY = "results/fit/fit_summary.json"
+FIT_RESIDUALS = "results/fit/residuals.csv"
+FIT_PARITY_FIGURE = "results/fit/parity.png"
+FIT_RUNS_FIGURE = "results/fit/runs.png"
+FIT_VALIDATION_FIGURE = "results/fit/validation.png"
+CROSSOVER_MODEL = "results/fit/crossover.json"
+CROSSOVER_FIGURE = "results/fit/crossover.png"
 ACTIVE_COEFFICIENTS = "results/model/coefficients.csv"
+# Stage 5, sensitivity
+SENSITIVITY_RESPONSES = "results/sensitivity/responses.csv"
+SENSITIVITY_MAIN_EFFECTS = "results/sensitivity/main_effects.csv"
+SENSITIVITY_RESPONSE_TABLE = "results/sensitivity/response_table.csv"
+SENSITIVITY_ANOVA = "results/sensitivity/anova.csv"
+SENSITIVITY_LEVEL_SNAPS = "results/sensitivity/level_snaps.csv"
+SENSITIVITY_MISSING = "results/sensitivity/missing_responses.csv"
+SENSITIVITY_FIGURE = "results/sensitivity/main_effects.png"
+SENSITIVITY_SWEEPS = "results/sensitivity/model_sweeps.csv"
+SENSITIVITY_DERIVATIVES = "results/sensitivity/model_derivatives.csv"
+SENSITIVITY_SWEEP_SUMMARY = "results/sensitivity/model_sweep_summary.csv"
+SENSITIVITY_SWEEPS_FIGURE = "results/sensitivity/model_sweeps.png"
+SENSITIVITY_PAPER_COMPARISON = "results/sensitivity/paper_comparison.csv"
+# Stages 6-7, strategies per scenario
+STRATEGY_RESULT = "results/strategy/{scenario}/{strategy}_{algorithm}.json"
+CERTIFICATION = "results/strategy/{scenario}/certification.json"
+CURVES = "results/strategy/{scenario}/curves.csv"
+STRATEGIES_FIGURE = "results/strategy/{scenario}/strategies.png"
+CONVERGENCE_FIGURE = "results/strategy/{scenario}/convergence.png"
+PLANT_CHECK = "results/strategy/{scenario}/plant_check.csv"
+STRATEGY_SUMMARY = "results/strategy/summary.csv"
+SCENARIOS_FIGURE = "results/strategy/scenarios.png"
+# Stages 8-10, analyses
+EFFICIENCY_TABLE = "results/analysis/{scenario}/efficiency.csv"
+EFFICIENCY_SUMMARY = "results/analysis/{scenario}/efficiency_summary.json"
+EFFICIENCY_FIGURE = "results/analysis/{scenario}/efficiency.png"
+EFFICIENCY_VALIDATION_TABLE = "results/analysis/efficiency_validation.csv"
+EFFICIENCY_VALIDATION_SUMMARY = "results/analysis/efficiency_validation.json"
+EFFICIENCY_VALIDATION_FIGURE = "results/analysis/efficiency_validation.png"
+MECHANISM_TABLE = "results/analysis/{scenario}/mechanism.csv"
+MECHANISM_PROFILES = "results/analysis/{scenario}/mechanism_profiles.csv"
+MECHANISM_FIGURE = "results/analysis/{scenario}/mechanism.png"
+PROFILES_FIGURE = "results/analysis/{scenario}/profiles.png"
+RESPONSE_TABLE = "results/analysis/response.csv"
+RESPONSE_FIGURE = "results/analysis/response.png"
+# Stage 11, headline numbers and reports
+SCENARIO_SUMMARY = "results/summary/{scenario}.json"
+SUMMARY = "results/summary.json"
+PAPER_COMPARISON = "results/paper_comparison.csv"
+SCENARIO_REPORT_NOTEBOOK = "results/reports/scenario_{scenario}.ipynb"
+SCENARIO_REPORT = "results/reports/scenario_{scenario}.html"
+CAMPAIGN_REPORT_NOTEBOOK = "results/reports/campaign.ipynb"
+CAMPAIGN_REPORT = "results/reports/campaign.html"
 
 # The virtual bench's parameter file: the configured one, or the calibrated set shipped in
 # the package. Rules that run the bench take it as an input, so a recalibration reruns them.
@@ -36,6 +105,17 @@ def raw_files():
     return [raw_file(t) for t in RAW_TABLES] + [raw_file("cell", "yaml")]
 
 
+def strategy_results(strategies=STRATEGY_KINDS, **wildcards):
+    """The strategy JSONs of every algorithm (keeps {scenario} unless given)."""
+    return expand(
+        STRATEGY_RESULT,
+        strategy=strategies,
+        algorithm=ALGORITHMS,
+        allow_missing=True,
+        **wildcards,
+    )
+
+
 def all_targets(wildcards):
     return sorted({t for targets in STAGE_TARGETS.values() for t in targets})
 
@@ -44,3 +124,13 @@ def bench_truth_file(wildcards):
     """The virtual bench's truth file, when the raw data come from the bench."""
     path = RAW_DIR / "bench_truth.json"
     return [str(path)] if path.exists() else []
+
+
+def papermill_parameters(wildcards, input):
+    """`-p NAME PATH` for every named input but the notebook: a report notebook reads
+    exactly its rule's declared inputs, each passed as a papermill parameter."""
+    return " ".join(
+        f"-p {name} {shlex.quote(str(path))}"
+        for name, path in input.items()
+        if name != "notebook"
+    )

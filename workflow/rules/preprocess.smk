@@ -1,4 +1,4 @@
-# Stage 3: degradation compensation (SPEC §5.3, paper Sec. 2.2). The degradation runs'
+# Stage 3: degradation compensation (paper Sec. 2.2). The degradation runs'
 # voltages at fixed current densities are regressed on operating hours (statsmodels
 # OLS); every run is compensated to degradation.reference_time_h.
 
@@ -11,11 +11,11 @@ rule preprocess_degradation:
         runs=raw_file("runs"),
         polarization=raw_file("polarization"),
     output:
-        fit="results/preprocess/degradation_fit.csv",
-        summary="results/preprocess/degradation_summary.json",
-        compensated="results/preprocess/polarization_compensated.csv",
+        fit=DEGRADATION_FIT,
+        summary=DEGRADATION_SUMMARY,
+        compensated=COMPENSATED,
         figure=report(
-            "results/preprocess/degradation.png",
+            DEGRADATION_FIGURE,
             caption="../report/degradation.rst",
             category="3 Degradation",
         ),
@@ -24,7 +24,6 @@ rule preprocess_degradation:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        raw_dir=lambda wildcards, input: str(Path(input.runs).parent),
         reference_time_h=config["degradation"]["reference_time_h"],
         j_A_cm2=config["degradation"]["j_A_cm2"],
         slope_model=config["degradation"]["slope_model"],

@@ -1,19 +1,18 @@
 # Stage 11: the headline numbers (summary.json) and the papermill-executed reports.
+# A report notebook reads exactly its rule's named inputs, each passed to it as a
+# papermill parameter of the same name (papermill_parameters in common.smk);
+# tests/test_notebooks.py checks the notebooks against these rules.
 
 
 rule scenario_summary:
     input:
-        strategies=expand(
-            "results/strategy/{{scenario}}/{strategy}_{algorithm}.json",
-            strategy=["regular", "adaptive"],
-            algorithm=ALGORITHMS,
-        ),
-        certification="results/strategy/{scenario}/certification.json",
-        plant="results/strategy/{scenario}/plant_check.csv",
-        efficiency="results/analysis/{scenario}/efficiency_summary.json",
-        mechanism="results/analysis/{scenario}/mechanism.csv",
+        strategies=strategy_results(),
+        certification=CERTIFICATION,
+        plant=PLANT_CHECK,
+        efficiency=EFFICIENCY_SUMMARY,
+        mechanism=MECHANISM_TABLE,
     output:
-        "results/summary/{scenario}.json",
+        SCENARIO_SUMMARY,
     log:
         "logs/reports/scenario_summary_{scenario}.log",
     conda:
@@ -27,28 +26,27 @@ rule scenario_summary:
 
 rule summary:
     input:
-        audit="results/audit/reachability.json",
-        paper_points="results/audit/paper_points.csv",
+        audit=AUDIT_REACHABILITY,
+        paper_points=AUDIT_PAPER_POINTS,
         validated=VALIDATED,
-        degradation="results/preprocess/degradation_summary.json",
-        fit="results/fit/fit_summary.json",
-        crossover="results/fit/crossover.json",
-        coefficients=ACTIVE_COEFFICIENTS,
-        sensitivity="results/sensitivity/paper_comparison.csv",
-        response="results/analysis/response.csv",
-        scenarios=expand("results/summary/{scenario}.json", scenario=SCENARIOS),
-        curves=expand("results/strategy/{scenario}/curves.csv", scenario=SCENARIOS),
+        degradation=DEGRADATION_SUMMARY,
+        fit=FIT_SUMMARY,
+        crossover=CROSSOVER_MODEL,
+        sensitivity=SENSITIVITY_PAPER_COMPARISON,
+        response=RESPONSE_TABLE,
+        scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
+        curves=expand(CURVES, scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
     output:
-        summary="results/summary.json",
-        comparison="results/paper_comparison.csv",
+        summary=SUMMARY,
+        comparison=PAPER_COMPARISON,
     log:
         "logs/reports/summary.log",
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        scenarios=config["scenarios"],
+        scenario_names=SCENARIOS,
         coefficients=config["model"]["coefficients"],
     script:
         "../scripts/reports_summary.py"
@@ -57,57 +55,72 @@ rule summary:
 rule render_scenario_report:
     input:
         notebook="workflow/notebooks/scenario.ipynb",
-        summary="results/summary/{scenario}.json",
-        figures=lambda w: [
-            f"results/strategy/{w.scenario}/strategies.png",
-            f"results/analysis/{w.scenario}/efficiency.png",
-            f"results/analysis/{w.scenario}/mechanism.png",
-        ],
+        summary=SCENARIO_SUMMARY,
+        certification=CERTIFICATION,
+        strategies_figure=STRATEGIES_FIGURE,
+        convergence_figure=CONVERGENCE_FIGURE,
+        efficiency_figure=EFFICIENCY_FIGURE,
+        mechanism=MECHANISM_TABLE,
+        mechanism_figure=MECHANISM_FIGURE,
+        profiles_figure=PROFILES_FIGURE,
     output:
-        notebook="results/reports/scenario_{scenario}.ipynb",
-        html="results/reports/scenario_{scenario}.html",
+        notebook=SCENARIO_REPORT_NOTEBOOK,
+        html=SCENARIO_REPORT,
     log:
         "logs/reports/scenario_{scenario}.log",
     conda:
         "../envs/dmfcflow.yaml"
     params:
         kernel=config["reports"]["kernel"],
+        paths=papermill_parameters,
+        report_dir=lambda wildcards, output: str(Path(output.html).parent),
     shell:
         "(papermill {input.notebook} {output.notebook} -k {params.kernel}"
-        " -p scenario {wildcards.scenario} -p results_dir results --cwd . --no-progress-bar"
+        " -p scenario {wildcards.scenario} {params.paths} --cwd . --no-progress-bar"
         " && jupyter nbconvert --to html --no-input {output.notebook}"
-        " --output-dir results/reports) > {log} 2>&1"
+        " --output-dir {params.report_dir}) > {log} 2>&1"
 
 
 rule render_campaign_report:
     input:
         notebook="workflow/notebooks/campaign.ipynb",
-        summary="results/summary.json",
-        comparison="results/paper_comparison.csv",
-        figures=[
-            "results/audit/audit.png",
-            "results/preprocess/degradation.png",
-            "results/sensitivity/main_effects.png",
-            "results/analysis/response.png",
-        ],
+        summary=SUMMARY,
+        comparison=PAPER_COMPARISON,
+        paper_points=AUDIT_PAPER_POINTS,
+        audit_figure=AUDIT_FIGURE,
+        degradation_fit=DEGRADATION_FIT,
+        degradation_figure=DEGRADATION_FIGURE,
+        coefficients=FIT_COEFFICIENTS,
+        parity_figure=FIT_PARITY_FIGURE,
+        validation_figure=FIT_VALIDATION_FIGURE,
+        runs_figure=FIT_RUNS_FIGURE,
+        response_table=SENSITIVITY_RESPONSE_TABLE,
+        anova=SENSITIVITY_ANOVA,
+        main_effects_figure=SENSITIVITY_FIGURE,
+        step_response=RESPONSE_TABLE,
+        step_response_figure=RESPONSE_FIGURE,
+        strategy_summary=STRATEGY_SUMMARY,
+        scenarios_figure=SCENARIOS_FIGURE,
     output:
-        notebook="results/reports/campaign.ipynb",
-        html="results/reports/campaign.html",
+        notebook=CAMPAIGN_REPORT_NOTEBOOK,
+        html=CAMPAIGN_REPORT,
     log:
         "logs/reports/campaign.log",
     conda:
         "../envs/dmfcflow.yaml"
     params:
         kernel=config["reports"]["kernel"],
+        paths=papermill_parameters,
+        report_dir=lambda wildcards, output: str(Path(output.html).parent),
     shell:
         "(papermill {input.notebook} {output.notebook} -k {params.kernel}"
-        " -p results_dir results --cwd . --no-progress-bar"
+        " {params.paths} --cwd . --no-progress-bar"
         " && jupyter nbconvert --to html --no-input {output.notebook}"
-        " --output-dir results/reports) > {log} 2>&1"
+        " --output-dir {params.report_dir}) > {log} 2>&1"
 
 
 STAGE_TARGETS["reports"] = [
-    "results/summary.json",
-    "results/reports/campaign.html",
-    *expand("results/reports/scenario_{scenario}.html", scenario=SCENARIOS),
+    SUMMARY,
+    CAMPAIGN_REPORT,
+    *expand(SCENARIO_REPORT, scenario=SCENARIOS),
 ]

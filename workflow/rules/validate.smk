@@ -1,4 +1,4 @@
-# Stage 2: validate the raw data (SPEC §3). Every rule that reads raw data lists
+# Stage 2: validate the raw data (docs/data_contract.md). Every rule that reads raw data lists
 # VALIDATED as an input, so nothing downstream runs on invalid data. The marker is
 # written only after every check passed.
 
@@ -14,7 +14,8 @@ rule validate_raw_data:
         "../envs/dmfcflow.yaml"
     params:
         # the folder of the inputs (config raw_dir), derived from them so that the
-        # rule also works without a shared file system
+        # rule also works without a shared file system; this rule checks the whole folder
+        # (every file and the relations between them), later rules read single files
         raw_dir=lambda wildcards, input: str(Path(input[0]).parent),
     script:
         "../scripts/validate_raw.py"

@@ -7,7 +7,8 @@ import pandas as pd
 from dmfcflow.analysis import efficiency
 from dmfcflow.model.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
 from dmfcflow.model.crossover import CrossoverModel
-from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
+from dmfcflow.report.plotting import savefig
+from dmfcflow.workflow_support import run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
 
@@ -17,13 +18,8 @@ def main(snakemake):
     curves_path = str(snakemake.input.curves)
     curves = pd.read_csv(curves_path)
     crossover = CrossoverModel.from_json(snakemake.input.crossover)
-    try:
-        table = efficiency.efficiency_along_curves(
-            curves, crossover, prm.LHV_kJ_mol, table=curves_path
-        )
-        summary = efficiency.efficiency_summary(table)
-    except efficiency.EfficiencyError as err:
-        raise DmfcflowError(str(err)) from err
+    table = efficiency.efficiency_along_curves(curves, crossover, prm.LHV_kJ_mol, table=curves_path)
+    summary = efficiency.efficiency_summary(table)
     write_csv(table, snakemake.output.table)
     for row in summary:
         log.info("%s %s: mean eta %.4f", row["strategy"], row["algorithm"], row["mean_eta"])
@@ -42,9 +38,8 @@ def main(snakemake):
         },
         snakemake.output.summary,
     )
-    efficiency.plot_efficiency(
-        table, summary, snakemake.output.figure, title=f"{prm.scenario}: efficiency"
-    )
+    figure = efficiency.plot_efficiency(table, summary, title=f"{prm.scenario}: efficiency")
+    savefig(figure, snakemake.output.figure)
 
 
 run(snakemake, main)

@@ -3,37 +3,30 @@
 import logging
 
 from dmfcflow.analysis import efficiency
-from dmfcflow.data.rawdata import load_raw
+from dmfcflow.data.rawdata import read_table
 from dmfcflow.model.crossover import CrossoverModel
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.model.semi_empirical import cell_voltage
-from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
+from dmfcflow.report.plotting import savefig
+from dmfcflow.workflow_support import run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
 
 
 def main(snakemake):
     prm = snakemake.params
-    raw = load_raw(prm.raw_dir)
-    try:
-        p = load_parameter_set(str(snakemake.input.coefficients))
-    except ValueError as err:
-        raise DmfcflowError(f"{snakemake.input.coefficients}: {err}") from err
+    inp = snakemake.input
+    runs, polarization = read_table(inp.runs, "runs"), read_table(inp.polarization, "polarization")
+    active_area_cm2 = read_table(inp.cell, "cell")["active_area_cm2"]
+    p = load_parameter_set(str(inp.coefficients))
     crossover = CrossoverModel.from_json(snakemake.input.crossover)
 
     def voltage(j, T, C, F_M, F_A):
         return cell_voltage(j, T, C, F_M, F_A, p)
 
-    try:
-        points = efficiency.measured_efficiency(
-            raw.runs,
-            raw.polarization,
-            raw.cell["active_area_cm2"],
-            purposes=prm.purposes,
-            LHV_kJ_mol=prm.LHV_kJ_mol,
-        )
-    except efficiency.EfficiencyError as err:
-        raise DmfcflowError(f"{prm.raw_dir}/{err} (config efficiency.measured_purposes)") from err
+    points = efficiency.measured_efficiency(
+        runs, polarization, active_area_cm2, purposes=prm.purposes, LHV_kJ_mol=prm.LHV_kJ_mol
+    )
     points = efficiency.add_model_efficiency(points, voltage, crossover, prm.LHV_kJ_mol)
     summary = efficiency.validation_summary(points)
     for row in summary:
@@ -49,7 +42,7 @@ def main(snakemake):
         {
             "purposes": list(prm.purposes),
             "LHV_kJ_mol": prm.LHV_kJ_mol,
-            "active_area_cm2": raw.cell["active_area_cm2"],
+            "active_area_cm2": active_area_cm2,
             "coefficients": str(snakemake.input.coefficients),
             "crossover_model": str(snakemake.input.crossover),
             "co2_method": "one CO2 per crossed methanol; dry cathode-gas balance "
@@ -58,7 +51,7 @@ def main(snakemake):
         },
         snakemake.output.summary,
     )
-    efficiency.plot_validation(points, snakemake.output.figure)
+    savefig(efficiency.plot_validation(points), snakemake.output.figure)
 
 
 run(snakemake, main)

@@ -5,30 +5,27 @@ import logging
 from pathlib import Path
 
 from dmfcflow.data.degradation import (
-    DegradationError,
     compensate,
     curve_readings,
     degradation_run_ids,
     fit_degradation,
     plot_degradation,
 )
-from dmfcflow.data.rawdata import load_raw
+from dmfcflow.data.rawdata import read_table
 from dmfcflow.report.plotting import savefig
-from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
+from dmfcflow.workflow_support import run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.preprocess")
 
 
 def main(snakemake):
     p = snakemake.params
-    raw = load_raw(p.raw_dir)
-    try:
-        run_ids = degradation_run_ids(raw.runs)
-        readings = curve_readings(raw.polarization, run_ids, p.j_A_cm2)
-        fit = fit_degradation(readings, alpha=p.alpha, slope_model=p.slope_model)
-        table = compensate(raw.polarization, raw.runs, fit, p.reference_time_h)
-    except DegradationError as err:
-        raise DmfcflowError(f"{p.raw_dir}: degradation (config degradation.*): {err}") from None
+    runs = read_table(snakemake.input.runs, "runs")
+    polarization = read_table(snakemake.input.polarization, "polarization")
+    run_ids = degradation_run_ids(runs)
+    readings = curve_readings(polarization, run_ids, p.j_A_cm2)
+    fit = fit_degradation(readings, alpha=p.alpha, slope_model=p.slope_model)
+    table = compensate(polarization, runs, fit, p.reference_time_h)
     summary = fit.summary() | {
         "reference_time_h": p.reference_time_h,
         "degradation_runs": run_ids,

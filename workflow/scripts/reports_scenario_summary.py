@@ -5,8 +5,16 @@ from dmfcflow.workflow_support import run, write_json
 
 
 def main(snakemake):
-    name = snakemake.wildcards.scenario
-    block = scenario_summary_from_files(name, snakemake.params.scenario, snakemake.input)
+    inp = snakemake.input
+    block = scenario_summary_from_files(
+        snakemake.wildcards.scenario,
+        snakemake.params.scenario,
+        strategies=list(inp.strategies),
+        certification=inp.certification,
+        plant=inp.plant,
+        efficiency=inp.efficiency,
+        mechanism=inp.mechanism,
+    )
     block["model_coefficients"] = snakemake.params.coefficients
     write_json(block, snakemake.output[0])
 

@@ -8,10 +8,24 @@ from dmfcflow.workflow_support import run, write_csv, write_json
 
 
 def main(snakemake):
-    truth_files = list(snakemake.input.truth)
-    truth = json.loads(Path(truth_files[0]).read_text()) if truth_files else None
-    summary, comparison = build_summary(snakemake.input, snakemake.params, truth)
-    check_summary(json.loads(json.dumps(summary, default=float)), snakemake.input.schema)
+    inp, names = snakemake.input, snakemake.params.scenario_names
+    truth = json.loads(Path(inp.truth[0]).read_text()) if len(inp.truth) else None
+    summary, comparison = build_summary(
+        # the rule lists the per-scenario files in the order of scenario_names
+        scenarios=dict(zip(names, inp.scenarios, strict=True)),
+        curves=dict(zip(names, inp.curves, strict=True)),
+        audit=inp.audit,
+        paper_points=inp.paper_points,
+        validated=inp.validated,
+        degradation=inp.degradation,
+        fit=inp.fit,
+        crossover=inp.crossover,
+        sensitivity=inp.sensitivity,
+        response=inp.response,
+        coefficients=snakemake.params.coefficients,
+        bench_truth=truth,
+    )
+    check_summary(json.loads(json.dumps(summary, default=float)), inp.schema)
     write_json(summary, snakemake.output.summary)
     write_csv(comparison, snakemake.output.comparison)
 

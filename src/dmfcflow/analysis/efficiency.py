@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.constants import (
     ELECTRONS_PER_METHANOL,
     FARADAY_C_MOL,
@@ -30,7 +31,7 @@ OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 CURVE_COLUMNS = ("strategy", "algorithm", "j_A_cm2", "V_V", "T_K", "C_M_mol_L")
 
 
-class EfficiencyError(ValueError):
+class EfficiencyError(DmfcflowError):
     """Input the efficiency analysis cannot use; the message names table and column."""
 
 
@@ -273,9 +274,9 @@ def _curve_label(strategy: str, algorithm: str) -> str:
     return strategy if algorithm in ("none", "", None) else f"{strategy} ({algorithm})"
 
 
-def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str = "") -> None:
-    """eta(j) of every curve (paper Fig. 9 bottom) and the mean eta per curve."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_efficiency(table: pd.DataFrame, summary: list[dict], title: str = ""):
+    """Figure: eta(j) of every curve (paper Fig. 9 bottom) and the mean eta per curve."""
+    from dmfcflow.report.plotting import plt
 
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8), width_ratios=[3, 2])
     colours = {"regular": "C0", "adaptive": "C1"}
@@ -305,12 +306,12 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str =
     bx.bar_label(bars, fmt="%.2f", fontsize=7, padding=2)
     bx.set(xlabel="mean η over j (%)", title="Mean efficiency")
     fig.tight_layout()
-    savefig(fig, path)
+    return fig
 
 
-def plot_validation(points: pd.DataFrame, path) -> None:
-    """Measured (CO2-based) vs model efficiency of the validation runs."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_validation(points: pd.DataFrame):
+    """Figure: measured (CO2-based) vs model efficiency of the validation runs."""
+    from dmfcflow.report.plotting import plt
 
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
     for i, (run_id, group) in enumerate(points.groupby("run_id", sort=True)):
@@ -328,4 +329,4 @@ def plot_validation(points: pd.DataFrame, path) -> None:
         title="Crossover: cathode CO₂ (dots) vs sub-model",
     )
     fig.tight_layout()
-    savefig(fig, path)
+    return fig

@@ -24,6 +24,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from dmfcflow.errors import DmfcflowError
+
 OPERATING_POINT = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 POINT_COLUMNS = ("strategy", "algorithm", "status", "point", "order", "section", "j_A_cm2")
 MECHANISM_COLUMNS = (
@@ -54,7 +56,7 @@ PROFILE_COLUMNS = (
 )
 
 
-class StrategyFormatError(ValueError):
+class StrategyFormatError(DmfcflowError):
     """A strategy document that lacks what the mechanism analysis needs."""
 
 

@@ -34,8 +34,10 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from dmfcflow.errors import DmfcflowError
 
-class StepResponseError(ValueError):
+
+class StepResponseError(DmfcflowError):
     """Step data the response analysis cannot use; the message names file/step/column."""
 
 
@@ -274,9 +276,9 @@ def relative_traces(steps: pd.DataFrame, step_response: pd.DataFrame) -> pd.Data
     return out.sort_values(["step_id", "t_s"], kind="stable").reset_index(drop=True)
 
 
-def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
-    """Voltage against time from each step with levels and t63/t90 (paper Fig. 10)."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_response(table: pd.DataFrame, traces: pd.DataFrame):
+    """Figure: voltage against time from each step with levels and t63/t90 (paper Fig. 10)."""
+    from dmfcflow.report.plotting import plt
 
     n = max(len(table), 1)
     ncols = min(n, 3)
@@ -310,4 +312,4 @@ def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
         ax.set(xlabel="t − t_step (s)", ylabel="V (V)")
         ax.legend(fontsize=6, loc="best")
     fig.tight_layout()
-    savefig(fig, path)
+    return fig

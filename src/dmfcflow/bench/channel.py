@@ -43,17 +43,18 @@ from dmfcflow.bench.cell import (
     segment_properties,
 )
 from dmfcflow.bench.parameters import BenchParameters, load_bench_parameters
+from dmfcflow.errors import DmfcflowError
 
 #: Cell voltage (V) below which a request counts as limited: the cell would be driven
 #: into reversal, which no electronic load does to a single cell.
 V_REVERSAL_V = -0.5
 
 
-class BenchInputError(ValueError):
+class BenchInputError(DmfcflowError):
     """An operating point or current density the bench cannot evaluate."""
 
 
-class BenchConvergenceError(RuntimeError):
+class BenchConvergenceError(DmfcflowError, RuntimeError):
     """The along-channel solve did not converge (should not happen; please report)."""
 
 

@@ -16,11 +16,13 @@ from pathlib import Path
 
 import yaml
 
+from dmfcflow.errors import DmfcflowError
+
 #: Reference temperature of every Arrhenius law of the bench (K).
 T_REF_K = 323.15
 
 
-class BenchParameterError(ValueError):
+class BenchParameterError(DmfcflowError):
     """A bench parameter file that cannot be used (the message names file and key)."""
 
 

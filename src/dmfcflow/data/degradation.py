@@ -30,6 +30,8 @@ import pandas as pd
 import statsmodels.api as sm
 import statsmodels.formula.api as smf
 
+from dmfcflow.errors import DmfcflowError
+
 SLOPE_MODELS = ("auto", "common", "linear_j", "per_j")
 RUN_COLUMNS = ("run_id", "purpose", "seq", "T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 COMPENSATED_COLUMNS = (
@@ -47,7 +49,7 @@ COMPENSATED_COLUMNS = (
 )
 
 
-class DegradationError(ValueError):
+class DegradationError(DmfcflowError):
     """The degradation data cannot support the requested regression."""
 
 

@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS
 
 FACTORS: tuple[str, ...] = OPERATING_POINT_COLUMNS
@@ -41,7 +42,7 @@ SNAP_COLUMNS: tuple[str, ...] = (
 )
 
 
-class DesignError(ValueError):
+class DesignError(DmfcflowError):
     """Design levels or run values that cannot be matched; the message says which."""
 
 

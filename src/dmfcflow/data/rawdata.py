@@ -40,6 +40,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from dmfcflow.errors import DmfcflowError
+
 FACTORS: tuple[str, ...] = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 PURPOSES: tuple[str, ...] = ("design", "degradation", "validation", "reference")
 MIN_POINTS_PER_RUN = 3
@@ -49,7 +51,7 @@ MAX_PROBLEMS_PER_FILE = 25
 COMMAND_RTOL = 1e-3
 
 
-class RawDataError(ValueError):
+class RawDataError(DmfcflowError):
     """Invalid raw data. ``problems`` lists each :class:`Problem`; the message shows them."""
 
     def __init__(self, problems: list[Problem], raw_dir: str | Path = "", omitted=None):
@@ -779,3 +781,22 @@ def format_summary(summary: dict) -> str:
     ]
     lines += [f"  warning: {w}" for w in summary["warnings"]]
     return "\n".join(lines)
+
+
+def read_table(path: str | Path, table: str) -> pd.DataFrame | dict:
+    """One raw file, typed as :func:`load_raw` returns it: ``table`` is a key of
+    :data:`TABLES` (a frame) or ``"cell"`` (the cell.yaml mapping).
+
+    For jobs downstream of the validation rule, which read only the files they use:
+    the file's own cells are checked again (cheap), the relations between files are not
+    (``load_raw`` did that). Raises :class:`RawDataError`.
+    """
+    path, out = Path(path), _Collector()
+    if table == "cell":
+        result = _read_cell(path, out)
+    else:
+        parsed = _read_table(path, TABLES[table], out)
+        result = None if parsed is None else _convert(*parsed, TABLES[table], out)[0]
+    if out.problems:
+        raise RawDataError(out.problems, path.parent, out.omitted())
+    return result

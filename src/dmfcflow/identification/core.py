@@ -44,6 +44,7 @@ import pandas as pd
 import statsmodels.api as sm
 from scipy.optimize import least_squares
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.parameters import K_NAMES, ModelParameters
 from dmfcflow.model.semi_empirical import (
     area_specific_resistance,
@@ -91,7 +92,7 @@ UNITS = {
 }
 
 
-class IdentificationError(ValueError):
+class IdentificationError(DmfcflowError):
     """The data cannot support a stage of the fit (message names stage and data)."""
 
 

@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.constants import FARADAY_C_MOL, STANDARD_MOLAR_VOLUME_CM3_MOL
 
 T_REF_K = 323.15
@@ -48,7 +49,7 @@ ASSUMPTIONS = (
 )
 
 
-class CrossoverError(ValueError):
+class CrossoverError(DmfcflowError):
     """Crossover data or model problem (message names the column or key)."""
 
 

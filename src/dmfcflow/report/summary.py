@@ -1,18 +1,21 @@
 """The headline numbers of a run (``results/summary.json``) and the paper comparison.
 
-Everything here reads artifacts the stages wrote; nothing is recomputed. The layout
-is documented in ``workflow/schemas/summary.schema.yaml`` and the README.
+Everything here reads artifacts the stages wrote; nothing is recomputed. Functions take
+plain paths and values (never the workflow's objects). The layout is documented in
+``workflow/schemas/summary.schema.yaml`` and ``docs/output_contract.md``.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from dmfcflow import __version__
+from dmfcflow.errors import DmfcflowError
 
 OP_KEYS = ("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm")
 
@@ -284,12 +287,22 @@ def paper_comparison(
     return pd.DataFrame(rows)
 
 
-def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
-    """One scenario's block of summary.json from its artifacts: ``inputs`` has the
-    attributes ``strategies`` (the four strategy JSONs), ``certification``, ``plant``,
-    ``efficiency`` and ``mechanism`` (paths)."""
+def scenario_summary_from_files(
+    name: str,
+    spec: dict,
+    *,
+    strategies: Sequence[str | Path],
+    certification: str | Path,
+    plant: str | Path,
+    efficiency: str | Path,
+    mechanism: str | Path,
+) -> dict:
+    """One scenario's block of summary.json from its artifacts (paths; the layouts are
+    in docs/output_contract.md): ``strategies`` are the scenario's strategy JSONs, the
+    others its certification JSON, plant-check CSV, efficiency summary JSON and
+    mechanism CSV."""
     results = []
-    for path in inputs.strategies:
+    for path in strategies:
         r = _json(path)
         r.pop("history", None)
         results.append(r)
@@ -297,51 +310,67 @@ def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
         name,
         spec,
         results,
-        _json(inputs.certification),
-        pd.read_csv(inputs.plant),
-        _json(inputs.efficiency),
-        pd.read_csv(inputs.mechanism),
+        _json(certification),
+        pd.read_csv(plant),
+        _json(efficiency),
+        pd.read_csv(mechanism),
     )
 
 
-def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict, pd.DataFrame]:
+def build_summary(
+    *,
+    scenarios: Mapping[str, str | Path],
+    curves: Mapping[str, str | Path],
+    audit: str | Path,
+    paper_points: str | Path,
+    validated: str | Path,
+    degradation: str | Path,
+    fit: str | Path,
+    crossover: str | Path,
+    sensitivity: str | Path,
+    response: str | Path,
+    coefficients: str,
+    bench_truth: dict | None = None,
+) -> tuple[dict, pd.DataFrame]:
     """summary.json's content and the paper-comparison table from the stage artifacts.
 
-    ``inputs`` has the attributes of the ``summary`` rule's input (paths; ``scenarios``
-    are the per-scenario summaries ``results/summary/{scenario}.json``), ``params``
-    those of its params (scenarios, coefficients).
+    ``scenarios`` maps each scenario name to its summary (``scenario_summary``'s JSON),
+    ``curves`` each scenario name to its strategy curves CSV; the other arguments are
+    the paths of the audit's reachability JSON and paper-points CSV, the validation
+    marker, the degradation, fit and crossover JSONs, the sensitivity paper comparison
+    and the response table (docs/output_contract.md). ``coefficients`` names the active
+    coefficient set (config ``model.coefficients``); ``bench_truth`` is the virtual
+    bench's truth document when the data came from the bench.
     """
-    scenarios = {Path(p).stem: _json(p) for p in inputs.scenarios}
-    missing = [name for name in params.scenarios if name not in scenarios]
+    missing = sorted(set(scenarios) - set(curves))
     if missing:
-        raise ValueError(f"summary: no scenario summary for {missing}")
-    audit = _json(inputs.audit)
+        raise DmfcflowError(f"summary: no strategy curves for scenario(s) {missing}")
+    audit_doc = _json(audit)
     summary = {
         "dmfcflow_version": __version__,
-        "model": {"coefficients": params.coefficients},
+        "model": {"coefficients": coefficients},
         "audit": {
-            "printed_set_rms_residual_V": audit["rounding_consistent_fit"][
+            "printed_set_rms_residual_V": audit_doc["rounding_consistent_fit"][
                 "printed_rms_residual_V"
             ],
-            "rounding_consistent_rms_residual_V": audit["rounding_consistent_fit"][
+            "rounding_consistent_rms_residual_V": audit_doc["rounding_consistent_fit"][
                 "rms_residual_V"
             ],
             "printed_set_reaches_V_set": {
-                n: r["pointwise_reachable"] for n, r in audit["scenarios"].items()
+                n: r["pointwise_reachable"] for n, r in audit_doc["scenarios"].items()
             },
         },
-        "data": data_summary(_json(inputs.validated), bench_truth),
-        "degradation": degradation_summary(_json(inputs.degradation)),
-        "fit": fit_summary(_json(inputs.fit), _json(inputs.crossover)),
-        "scenarios": scenarios,
+        "data": data_summary(_json(validated), bench_truth),
+        "degradation": degradation_summary(_json(degradation)),
+        "fit": fit_summary(_json(fit), _json(crossover)),
+        "scenarios": {name: _json(path) for name, path in scenarios.items()},
     }
-    curves = {Path(p).parent.name: pd.read_csv(p) for p in inputs.curves}
     comparison = paper_comparison(
         summary,
-        pd.read_csv(inputs.paper_points),
-        pd.read_csv(inputs.response),
-        pd.read_csv(inputs.sensitivity),
-        curves,
+        pd.read_csv(paper_points),
+        pd.read_csv(response),
+        pd.read_csv(sensitivity),
+        {name: pd.read_csv(path) for name, path in curves.items()},
     )
     summary["paper_comparison"] = (
         comparison.astype(object).where(comparison.notna(), None).to_dict(orient="records")

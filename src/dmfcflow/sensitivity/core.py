@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow.data.design import FACTORS, check_levels, snap_runs
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.semi_empirical import cell_voltage, voltage_grid
 
@@ -80,7 +81,7 @@ MISSING_COLUMNS = (
 )
 
 
-class SensitivityError(ValueError):
+class SensitivityError(DmfcflowError):
     """Input the sensitivity study cannot use; the message names run/column/key."""
 
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from pymoo.core.problem import Problem
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.semi_empirical import OPERATING_POINT_COLUMNS, voltage_grid
 
@@ -34,7 +35,7 @@ BOUND_MARGIN = 0.05
 NAN_VIOLATION = 10.0
 
 
-class StrategyError(ValueError):
+class StrategyError(DmfcflowError):
     """A strategy request that cannot work (names the scenario / config key)."""
 
 
