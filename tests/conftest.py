@@ -1,4 +1,6 @@
-"""Shared pytest fixtures: a copy of the minimal raw-data folder and a helper to break it.
+"""Shared pytest fixtures: a copy of the minimal raw-data folder and a helper to break it;
+helpers that run Snakemake in a temporary copy of the repository (``copy_repo``,
+``snakemake``) for the workflow and cluster tiers.
 
 ``raw_dir`` is a fresh copy of ``tests/fixtures/raw_minimal`` in ``tmp_path``;
 ``raw_edit`` edits that copy cell by cell, with lines counted as an editor shows them
@@ -99,3 +101,36 @@ def raw_dir(tmp_path) -> Path:
 def raw_edit(raw_dir) -> RawEditor:
     """Editor of the ``raw_dir`` copy."""
     return RawEditor(raw_dir)
+
+
+# --- Snakemake in a temporary copy of the repository (workflow and cluster tiers) ------
+
+ROOT = Path(__file__).resolve().parents[1]
+REPO_COPY = ("Snakefile", "workflow", "config", "data", "profiles")
+
+
+def copy_repo(dest: Path) -> Path:
+    """Copy what a workflow run needs (never results/, logs/, .snakemake/) into ``dest``."""
+    dest.mkdir(parents=True, exist_ok=True)
+    for name in REPO_COPY:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def snakemake(cwd: Path, *args: str, check: bool = True, cores: bool = True):
+    """``python -m snakemake [-c2] ARGS`` in ``cwd``; raises with the log tail on failure."""
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-m", "snakemake", *(["-c2"] if cores else []), *args]
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed in {cwd}:\n"
+            f"{proc.stdout[-3000:]}\n{proc.stderr[-6000:]}"
+        )
+    return proc

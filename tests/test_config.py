@@ -102,6 +102,7 @@ def test_schema_errors(path, value):
         validate(_with(path, value), str(SCHEMA))
 
 
+@pytest.mark.workflow
 def test_workflow_refuses_a_bad_config(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(_with(("scenarios", "tight_band", "band_pct"), 150.0)))

@@ -22,6 +22,8 @@ from dmfcflow.model.parameters import published_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 
+pytestmark = pytest.mark.workflow
+
 SNAKEFILE = """\
 from snakemake.utils import validate
 

@@ -1,59 +1,45 @@
-"""End to end: the whole workflow in a temporary copy of the repository.
+"""End to end (workflow tier, ``pytest -m workflow``): the workflow runs ONCE per session
+in a temporary copy of the repository, and every test checks that run.
 
-The workflow runs twice from clean copies; every CSV and JSON artifact must be
-byte-identical (notebooks and HTML carry timestamps and are exempt).
+The run is split into single targets on the clean copy, so that each is shown to build
+alone (every file its jobs read is a declared input): first one scenario report, then
+the campaign report, then everything else. A forced rerun of jobs from every stage must
+rewrite their CSV/JSON artifacts byte for byte (notebooks and HTML carry timestamps).
 """
 
 import json
-import shutil
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
+from conftest import ROOT, copy_repo
+from conftest import snakemake as _snakemake
+from test_notebooks import notebook_parameters
 
-ROOT = Path(__file__).resolve().parents[1]
-COPY = ["Snakefile", "workflow", "config", "data"]
+pytestmark = pytest.mark.workflow
 
-pytestmark = pytest.mark.slow
-
-
-def _copy_repo(dest: Path) -> Path:
-    dest.mkdir(parents=True, exist_ok=True)
-    for name in COPY:
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__"))
-        else:
-            shutil.copy2(src, dest / name)
-    return dest
-
-
-def _snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-c2", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-    )
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stderr[-6000:]}")
-    return proc
+SINGLE_TARGETS = ("results/reports/scenario_tight_band.html", "results/reports/campaign.html")
 
 
 @pytest.fixture(scope="session")
-def run_dirs(tmp_path_factory):
-    """Two clean runs of the whole workflow; returns (first, second, seconds of first)."""
-    dirs = []
-    seconds = []
-    for name in ("run1", "run2"):
-        d = _copy_repo(tmp_path_factory.mktemp(name))
+def run(tmp_path_factory):
+    """The session's one run: (copy, {target: seconds}); target "all" is the rest."""
+    d = copy_repo(tmp_path_factory.mktemp("workflow"))
+    seconds = {}
+    for target in (*SINGLE_TARGETS, "all"):
         t0 = time.perf_counter()
-        _snakemake(d)
-        seconds.append(time.perf_counter() - t0)
-        dirs.append(d)
-    return dirs[0], dirs[1], seconds[0]
+        _snakemake(d, *([] if target == "all" else [target]))
+        seconds[target] = time.perf_counter() - t0
+    return d, seconds
+
+
+@pytest.fixture(scope="session")
+def run_dirs(run):
+    """Compatibility view of the session run: (copy, seconds of the whole run)."""
+    d, seconds = run
+    return d, sum(seconds.values())
 
 
 def _artifacts(root: Path) -> dict[str, bytes]:
@@ -64,18 +50,15 @@ def _artifacts(root: Path) -> dict[str, bytes]:
     return out
 
 
-def test_workflow_runs_and_is_reproducible(run_dirs):
-    first, second, seconds = run_dirs
-    a, b = _artifacts(first), _artifacts(second)
-    assert a, "the workflow wrote no CSV/JSON artifacts"
-    assert sorted(a) == sorted(b)
-    differing = [k for k in a if a[k] != b[k]]
-    assert not differing, f"artifacts differ between two clean runs: {differing}"
-    print(f"whole workflow: {seconds:.1f} s")
+def test_single_targets_build_alone_on_a_clean_tree(run):
+    d, seconds = run
+    for target in SINGLE_TARGETS:
+        assert (d / target).stat().st_size > 10_000, target
+    print("clean-tree timings: " + ", ".join(f"{k}: {v:.1f} s" for k, v in seconds.items()))
 
 
 def test_noop_rerun_does_nothing(run_dirs):
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     t0 = time.perf_counter()
     proc = _snakemake(first, "-n")
     elapsed = time.perf_counter() - t0
@@ -84,7 +67,7 @@ def test_noop_rerun_does_nothing(run_dirs):
 
 
 def test_audit_outputs(run_dirs):
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     reach = json.loads((first / "results/audit/reachability.json").read_text())
     assert reach["scenarios"]["paper_baseline"]["pointwise_reachable"] is False
     assert (first / "results/audit/paper_points.csv").read_text().startswith("point,source,T_K")
@@ -93,7 +76,7 @@ def test_audit_outputs(run_dirs):
 def test_reports_executed_without_errors(run_dirs):
     import nbformat
 
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     reports = sorted((first / "results/reports").glob("*.ipynb"))
     names = {p.stem for p in reports}
     assert names == {
@@ -118,7 +101,7 @@ def test_reports_executed_without_errors(run_dirs):
 def test_summary_matches_its_schema_and_artifacts(run_dirs):
     from dmfcflow.report.summary import check_summary
 
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     summary = json.loads((first / "results/summary.json").read_text())
     check_summary(summary, ROOT / "workflow/schemas/summary.schema.yaml")
     assert set(summary["scenarios"]) == {"paper_baseline", "tight_band", "wide_range"}
@@ -136,7 +119,7 @@ def test_summary_matches_its_schema_and_artifacts(run_dirs):
 def test_efficiency_formula_on_an_artifact_point(run_dirs):
     import pandas as pd
 
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     table = pd.read_csv(first / "results/analysis/paper_baseline/efficiency.csv")
     row = table.iloc[len(table) // 2]
     # eta = V j / (LHV (j / (6 F) + N_cross)), LHV = 638 kJ/mol, F = 96485.33212 C/mol
@@ -149,8 +132,16 @@ def test_efficiency_formula_on_an_artifact_point(run_dirs):
 def test_notebook_runs_by_hand_with_papermill(run_dirs, tmp_path):
     import nbformat
 
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     out = tmp_path / "tight.ipynb"
+    # the README's by-hand call: -p scenario NAME and -p NAME PATH for each file it reads
+    defaults = notebook_parameters(ROOT / "workflow/notebooks/scenario.ipynb")
+    paths = [
+        arg
+        for name, value in defaults.items()
+        if name != "scenario"
+        for arg in ("-p", name, value.replace("paper_baseline", "tight_band"))
+    ]
     proc = subprocess.run(
         [
             sys.executable,
@@ -161,6 +152,7 @@ def test_notebook_runs_by_hand_with_papermill(run_dirs, tmp_path):
             "-p",
             "scenario",
             "tight_band",
+            *paths,
             "--no-progress-bar",
         ],
         cwd=first,
@@ -174,7 +166,7 @@ def test_notebook_runs_by_hand_with_papermill(run_dirs, tmp_path):
 
 
 def test_snakemake_report(run_dirs):
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     proc = _snakemake(first, "--report", "results/report.html")
     assert (first / "results/report.html").stat().st_size > 100_000, proc.stderr[-2000:]
 
@@ -182,7 +174,7 @@ def test_snakemake_report(run_dirs):
 def test_published_coefficients_give_a_readable_infeasible_result(tmp_path):
     """model.coefficients: published skips the fit; V_set = 0.3 V is out of the printed
     set's reach, so the adaptive strategy is "infeasible" at j_min and the job succeeds."""
-    d = _copy_repo(tmp_path / "published")
+    d = copy_repo(tmp_path / "published")
     target = "results/strategy/paper_baseline/adaptive_GA.json"
     proc = _snakemake(d, target, "--config", "model={'coefficients': 'published'}")
     assert "fit_model" not in proc.stdout + proc.stderr
@@ -193,7 +185,7 @@ def test_published_coefficients_give_a_readable_infeasible_result(tmp_path):
 
 
 def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, tmp_path):
-    first, _, _ = run_dirs
+    first, _ = run_dirs
     text = (first / "config/config.yaml").read_text()
     old = "tight_band: {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 15.0}"
     assert old in text
@@ -227,3 +219,26 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
         "render_scenario_report",
     }
     assert rules == aggregates | per_scenario
+
+
+# One job per stage (validation, degradation, fit, strategy, analysis); only these run,
+# no target depends on another's output through a job that is not forced.
+FORCED = (
+    "results/validated/raw_data.json",
+    "results/preprocess/degradation_summary.json",
+    "results/fit/crossover.json",
+    "results/strategy/tight_band/adaptive_GA.json",
+    "results/analysis/response.csv",
+)
+
+
+def test_forced_rerun_rewrites_identical_bytes(run):
+    d, _ = run
+    before = _artifacts(d)
+    assert before, "the workflow wrote no CSV/JSON artifacts"
+    _snakemake(d, "--force", *FORCED)
+    after = _artifacts(d)
+    assert sorted(after) == sorted(before)
+    differing = [k for k in before if before[k] != after[k]]
+    assert not differing, f"a forced rerun changed artifacts: {differing}"
+    _snakemake(d, "--touch")  # the rewritten files are newer: mark the rest up to date again

@@ -6,8 +6,8 @@ channels:
 dependencies:
   - python=3.11
   - pip
-  - numpy>=1.26,<2.5
-  - scipy>=1.11,<1.18
+  - numpy>=1.26
+  - scipy>=1.11
   - pandas>=2.2
   - matplotlib-base>=3.8
   - statsmodels>=0.14
