@@ -1,4 +1,4 @@
-"""Raw-data validation (SPEC §3): the valid fixture loads, every bad input is named."""
+"""Raw-data validation (docs/data_contract.md): the valid fixture loads, bad input is named."""
 
 from __future__ import annotations
 
@@ -141,7 +141,7 @@ def test_warnings_for_missing_purpose_and_ocv(raw_dir, raw_edit):
     assert any("without an open-circuit (j = 0) point: D01" in w for w in warnings)
 
 
-# --- each bad input of SPEC §3 -------------------------------------------------------
+# --- each bad input of the data contract -------------------------------------------------------
 
 
 def test_missing_column(raw_dir, raw_edit):

@@ -1,4 +1,4 @@
-# Cell description (SPEC Sec. 3). This campaign comes from the VIRTUAL bench.
+# Cell (docs/data_contract.md). This campaign comes from the VIRTUAL bench.
 active_area_cm2: 9.483
 membrane: Nafion 117 (assumed, 178 um); virtual bench
 flow_field: single serpentine, 12 U-turns, 415.06 mm, graphite end plates (anode and cathode,

@@ -1,4 +1,4 @@
-"""results/summary.json and results/paper_comparison.csv (wraps dmfcflow.report.summary)."""
+"""summary.json and paper_comparison.csv of a run (wraps dmfcflow.report.summary)."""
 
 import json
 from pathlib import Path

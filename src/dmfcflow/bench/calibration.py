@@ -1,6 +1,6 @@
 """Calibration of the bench's physical parameters toward the paper's reported behaviour.
 
-Targets (SPEC Sec. 4), all from Yang et al. (the paper):
+Targets, all from Yang et al. (the paper):
 
 * the open-circuit sub-model (printed k1-k4, V_th = 1.21 V) at the 45 design points;
 * the resistance sub-model (printed k5-k7) over 298-343 K: the bench ASR has the same

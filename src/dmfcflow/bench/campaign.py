@@ -1,4 +1,4 @@
-"""Campaign generator: the virtual bench's raw data in the contract of SPEC Sec. 3.
+"""Campaign generator: the virtual bench's raw data in the docs/data_contract.md layout.
 
 The campaign is run the way the laboratory would run it:
 
@@ -341,7 +341,7 @@ def write_campaign(tables: dict, out_dir) -> list[Path]:
         write_csv(tables[name], path)
         paths.append(path)
     cell = out / "cell.yaml"
-    header = "# Cell description (SPEC Sec. 3). This campaign comes from the VIRTUAL bench.\n"
+    header = "# Cell (docs/data_contract.md). This campaign comes from the VIRTUAL bench.\n"
     cell.write_text(header + yaml.safe_dump(tables["cell"], sort_keys=False, width=88))
     paths.append(cell)
     truth = out / "bench_truth.json"

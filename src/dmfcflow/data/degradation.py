@@ -1,4 +1,4 @@
-"""Degradation compensation of the polarization data (paper Sec. 2.2, SPEC 5.3).
+"""Degradation compensation of the polarization data (paper Sec. 2.2).
 
 The degradation runs repeat one operating point between the design runs. Each of their
 I-V curves is read off (linear interpolation, no extrapolation) at fixed current

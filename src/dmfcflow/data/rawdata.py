@@ -1,4 +1,4 @@
-"""Raw test-run data: loading and validation of the ``data/raw/`` contract (SPEC §3).
+"""Raw test-run data: loading and validation of the ``data/raw/`` contract (docs/data_contract.md).
 
 ``load_raw(raw_dir)`` reads the six files of a raw-data folder, checks every cell and
 the relations between the files, and returns a :class:`RawData`. Anything wrong raises

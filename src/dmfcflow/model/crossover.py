@@ -1,4 +1,4 @@
-"""Methanol crossover sub-model for the efficiency analysis (SPEC 5.4, 5.8).
+"""Methanol crossover sub-model for the efficiency analysis (paper Sec. 4.2, efficiency eq.).
 
 Measurement. Crossover is measured as the CO2 in the cathode exhaust. Assumptions:
 every methanol molecule that crosses the membrane is oxidised completely to one CO2 at
