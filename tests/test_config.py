@@ -103,6 +103,7 @@ def test_schema_errors(path, value):
         validate(_with(path, value), str(SCHEMA))
 
 
+@pytest.mark.workflow
 def test_workflow_refuses_a_bad_config(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(_with(("scenarios", "tight_band", "band_pct"), 150.0)))
@@ -259,10 +260,17 @@ def test_workflow_refuses_a_config_file_with_a_duplicate_key(tmp_path):
     assert "duplicate key 'reports'" in proc.stdout + proc.stderr
 
 
+# Params that are already a shell-quoted argument list: papermill_parameters (common.smk)
+# joins `-p NAME PATH` pairs with every PATH through shlex.quote.
+PREQUOTED = {"params.paths"}
+
+
 def test_every_value_in_a_shell_line_is_quoted():
     rules = (ROOT / "workflow" / "rules").glob("*.smk")
     for path in rules:
         text = path.read_text()
         for block in re.findall(r"shell:\n((?:\s+\".*\"\n)+)", text):
             for field in re.findall(r"\{([^{}]+)\}", block):
+                if field in PREQUOTED:
+                    continue
                 assert field.endswith(":q"), f"{path.name}: shell value {{{field}}} is unquoted"

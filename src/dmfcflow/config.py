@@ -14,6 +14,7 @@ import re
 import yaml
 
 from dmfcflow.data.readers import load_yaml
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT as FACTORS
 
 # Scenario and reference-case names become file names and wildcard values.
@@ -22,7 +23,7 @@ NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9_-]*")
 KERNEL_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 
 
-class ConfigError(ValueError):
+class ConfigError(DmfcflowError):
     """A configuration value that cannot work; the message names the key."""
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 import yaml
 
 from dmfcflow.data.readers import load_yaml
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.parameters import read_parameter_document
 from dmfcflow.model.quantities import unit
 
@@ -24,7 +25,7 @@ from dmfcflow.model.quantities import unit
 T_REF_K = 323.15
 
 
-class BenchParameterError(ValueError):
+class BenchParameterError(DmfcflowError):
     """A bench parameter file that cannot be used (the message names file and key)."""
 
 

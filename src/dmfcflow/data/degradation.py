@@ -1,4 +1,4 @@
-"""Degradation compensation of the polarization data (paper Sec. 2.2, SPEC 5.3).
+"""Degradation compensation of the polarization data (paper Sec. 2.2).
 
 The degradation runs repeat one operating point between the design runs. Each of their
 I-V curves is read off (linear interpolation, no extrapolation) at fixed current
@@ -30,6 +30,7 @@ import pandas as pd
 import statsmodels.api as sm
 import statsmodels.formula.api as smf
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT, label
 
 SLOPE_MODELS = ("auto", "common", "linear_j", "per_j")
@@ -46,7 +47,7 @@ COMPENSATED_COLUMNS = (
 )
 
 
-class DegradationError(ValueError):
+class DegradationError(DmfcflowError):
     """The degradation data cannot support the requested regression."""
 
 

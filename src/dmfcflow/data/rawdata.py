@@ -1,4 +1,4 @@
-"""Raw test-run data: loading and validation of the ``data/raw/`` contract (SPEC §3).
+"""Raw test-run data: loading and validation of the ``data/raw/`` contract (docs/data_contract.md).
 
 ``load_raw(raw_dir)`` reads the six files of a raw-data folder, checks every cell and
 the relations between the files, and returns a :class:`RawData`. Anything wrong raises
@@ -44,6 +44,7 @@ import yaml
 from dmfcflow.data.plausibility import check_curves
 from dmfcflow.data.readers import ReadError, csv_records, load_yaml, yaml_error_line
 from dmfcflow.data.timeline import check_duplicates, check_times, run_spans
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT as FACTORS
 from dmfcflow.model.quantities import Limit, physical_limits
 
@@ -57,7 +58,7 @@ SHOWN_LINES = 5
 COMMAND_RTOL = 1e-3
 
 
-class RawDataError(ValueError):
+class RawDataError(DmfcflowError):
     """Invalid raw data. ``problems`` lists each :class:`Problem`; the message shows them."""
 
     def __init__(self, problems: list[Problem], raw_dir: str | Path = "", omitted=None):
@@ -820,3 +821,23 @@ def format_summary(summary: dict) -> str:
     ]
     lines += [f"  warning: {w}" for w in summary["warnings"]]
     return "\n".join(lines)
+
+
+def read_table(path: str | Path, table: str) -> pd.DataFrame | dict:
+    """One raw file, typed as :func:`load_raw` returns it: ``table`` is a key of
+    :data:`TABLES` (a frame) or ``"cell"`` (the cell.yaml mapping).
+
+    For jobs downstream of the validation rule, which read only the files they use:
+    the file's own cells are checked again (cheap), the relations between files are not
+    (``load_raw`` did that). Raises :class:`RawDataError`.
+    """
+    path, out = Path(path), _Collector()
+    if table == "cell":
+        result = _read_cell(path, out)
+    else:
+        parsed = _read_table(path, TABLES[table], out)
+        result = None if parsed is None else _convert(*parsed, TABLES[table], out)[0]
+    problems, omitted = out.finish({path.name: 0})
+    if problems:
+        raise RawDataError(problems, path.parent, omitted)
+    return result

@@ -17,12 +17,14 @@ from pathlib import Path
 import yaml
 from yaml.constructor import ConstructorError
 
+from dmfcflow.errors import DmfcflowError
 
-class DuplicateKeyError(ConstructorError, ValueError):
+
+class DuplicateKeyError(ConstructorError, DmfcflowError):
     """A YAML mapping gives the same key twice; ``problem_mark`` is the second one."""
 
 
-class ReadError(ValueError):
+class ReadError(DmfcflowError):
     """A file that cannot be parsed; the message names the file, line and column."""
 
     def __init__(self, path, message: str, line: int | None = None, column: int | None = None):
