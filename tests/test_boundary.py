@@ -114,12 +114,8 @@ def test_every_result_path_is_in_the_output_contract():
 # progress); remove a pattern once its files use them.
 NOT_YET_SWITCHED = (
     "strategy.smk",
-    "fit.smk",
-    "sensitivity.smk",
     "bench.smk",
     "strategy_*.py",
-    "fit_*.py",
-    "sensitivity_*.py",
     "bench_*.py",
     "analysis_mechanism.py",
 )

@@ -16,7 +16,7 @@ ALGORITHMS = list(config["optimisation"]["algorithms"])
 STRATEGY_KINDS = ["regular", "adaptive"]
 
 # ---------------------------------------------------------------------------------------
-# Result paths, one constant per artifact (wildcards: {scenario}, {strategy}, {algorithm})
+# Result paths, one constant per artifact (wildcards: {scenario}, {kind}, {algorithm})
 # ---------------------------------------------------------------------------------------
 # Stage 1, audit of the printed coefficients
 AUDIT_PAPER_POINTS = "results/audit/paper_points.csv"
@@ -40,6 +40,8 @@ FIT_PARITY_FIGURE = "results/fit/parity.png"
 FIT_RUNS_FIGURE = "results/fit/runs.png"
 FIT_VALIDATION_FIGURE = "results/fit/validation.png"
 CROSSOVER_MODEL = "results/fit/crossover.json"
+FIT_BENCH_COMPARISON = "results/fit/bench_comparison.json"
+FIT_BENCH_COMPARISON_GRID = "results/fit/bench_comparison.csv"
 CROSSOVER_FIGURE = "results/fit/crossover.png"
 ACTIVE_COEFFICIENTS = "results/model/coefficients.csv"
 # Stage 5, sensitivity
@@ -56,7 +58,7 @@ SENSITIVITY_SWEEP_SUMMARY = "results/sensitivity/model_sweep_summary.csv"
 SENSITIVITY_SWEEPS_FIGURE = "results/sensitivity/model_sweeps.png"
 SENSITIVITY_PAPER_COMPARISON = "results/sensitivity/paper_comparison.csv"
 # Stages 6-7, strategies per scenario
-STRATEGY_RESULT = "results/strategy/{scenario}/{strategy}_{algorithm}.json"
+STRATEGY_RESULT = "results/strategy/{scenario}/{kind}_{algorithm}.json"
 CERTIFICATION = "results/strategy/{scenario}/certification.json"
 CURVES = "results/strategy/{scenario}/curves.csv"
 STRATEGIES_FIGURE = "results/strategy/{scenario}/strategies.png"
@@ -109,7 +111,7 @@ def strategy_results(strategies=STRATEGY_KINDS, **wildcards):
     """The strategy JSONs of every algorithm (keeps {scenario} unless given)."""
     return expand(
         STRATEGY_RESULT,
-        strategy=strategies,
+        kind=strategies,
         algorithm=ALGORITHMS,
         allow_missing=True,
         **wildcards,

@@ -7,24 +7,24 @@
 rule fit_model:
     input:
         validated=VALIDATED,
-        compensated="results/preprocess/polarization_compensated.csv",
+        compensated=COMPENSATED,
         hfr=raw_file("hfr"),
     output:
-        coefficients="results/fit/coefficients.csv",
-        summary="results/fit/fit_summary.json",
-        residuals="results/fit/residuals.csv",
+        coefficients=FIT_COEFFICIENTS,
+        summary=FIT_SUMMARY,
+        residuals=FIT_RESIDUALS,
         parity=report(
-            "results/fit/parity.png",
+            FIT_PARITY_FIGURE,
             caption="../report/fit_parity.rst",
             category="4 Model fit",
         ),
         runs=report(
-            "results/fit/runs.png",
+            FIT_RUNS_FIGURE,
             caption="../report/fit_runs.rst",
             category="4 Model fit",
         ),
         validation=report(
-            "results/fit/validation.png",
+            FIT_VALIDATION_FIGURE,
             caption="../report/fit_validation.rst",
             category="4 Model fit",
         ),
@@ -35,7 +35,6 @@ rule fit_model:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        raw_dir=lambda wildcards, input: str(Path(input.hfr).parent),
         published_set=config["model"]["published_set"],
         V_th_V=config["model"]["V_th_V"],
         bounds=config["bounds"],
@@ -59,8 +58,8 @@ rule fit_bench_comparison:
         bench=BENCH_PARAMETERS,
         coefficients=rules.fit_model.output.coefficients,
     output:
-        summary="results/fit/bench_comparison.json",
-        grid="results/fit/bench_comparison.csv",
+        summary=FIT_BENCH_COMPARISON,
+        grid=FIT_BENCH_COMPARISON_GRID,
     log:
         "logs/fit/fit_bench_comparison.log",
     conda:
@@ -77,12 +76,12 @@ rule fit_bench_comparison:
 rule fit_crossover:
     input:
         validated=VALIDATED,
-        compensated="results/preprocess/polarization_compensated.csv",
+        compensated=COMPENSATED,
         cell=raw_file("cell", "yaml"),
     output:
-        model="results/fit/crossover.json",
+        model=CROSSOVER_MODEL,
         figure=report(
-            "results/fit/crossover.png",
+            CROSSOVER_FIGURE,
             caption="../report/fit_crossover.rst",
             category="4 Model fit",
         ),
@@ -91,7 +90,6 @@ rule fit_crossover:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        raw_dir=lambda wildcards, input: str(Path(input.cell).parent),
         train_purposes=config["fit"]["train_purposes"],
     script:
         "../scripts/fit_crossover.py"

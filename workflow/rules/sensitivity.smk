@@ -1,21 +1,18 @@
 # Stage 5: main-effects sensitivity study (paper Sec. 2.2, Fig. 2): the design data and
 # the model sweeps, and both beside the paper's findings.
 
-COMPENSATED = "results/preprocess/polarization_compensated.csv"
-
-
 rule sensitivity_main_effects:
     input:
         curves=COMPENSATED,
     output:
-        responses="results/sensitivity/responses.csv",
-        main_effects="results/sensitivity/main_effects.csv",
-        response_table="results/sensitivity/response_table.csv",
-        anova="results/sensitivity/anova.csv",
-        snaps="results/sensitivity/level_snaps.csv",
-        missing="results/sensitivity/missing_responses.csv",
+        responses=SENSITIVITY_RESPONSES,
+        main_effects=SENSITIVITY_MAIN_EFFECTS,
+        response_table=SENSITIVITY_RESPONSE_TABLE,
+        anova=SENSITIVITY_ANOVA,
+        snaps=SENSITIVITY_LEVEL_SNAPS,
+        missing=SENSITIVITY_MISSING,
         figure=report(
-            "results/sensitivity/main_effects.png",
+            SENSITIVITY_FIGURE,
             caption="../report/sensitivity_main_effects.rst",
             category="5 Sensitivity",
         ),
@@ -37,11 +34,11 @@ rule sensitivity_model:
     input:
         coefficients=ACTIVE_COEFFICIENTS,
     output:
-        sweeps="results/sensitivity/model_sweeps.csv",
-        derivatives="results/sensitivity/model_derivatives.csv",
-        summary="results/sensitivity/model_sweep_summary.csv",
+        sweeps=SENSITIVITY_SWEEPS,
+        derivatives=SENSITIVITY_DERIVATIVES,
+        summary=SENSITIVITY_SWEEP_SUMMARY,
         figure=report(
-            "results/sensitivity/model_sweeps.png",
+            SENSITIVITY_SWEEPS_FIGURE,
             caption="../report/sensitivity_model_sweeps.rst",
             category="5 Sensitivity",
         ),
@@ -64,7 +61,7 @@ rule sensitivity_paper_comparison:
         response_table=rules.sensitivity_main_effects.output.response_table,
         model_summary=rules.sensitivity_model.output.summary,
     output:
-        "results/sensitivity/paper_comparison.csv",
+        SENSITIVITY_PAPER_COMPARISON,
     log:
         "logs/sensitivity/sensitivity_paper_comparison.log",
     conda:
