@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from dmfcflow.config import check_config_against_data
+from dmfcflow.data.raw_summary import format_summary, limits_table, summarize
 from dmfcflow.data.rawdata import (
     MAX_PROBLEMS_PER_FILE,
     PHYSICAL_LIMITS,
@@ -18,10 +19,7 @@ from dmfcflow.data.rawdata import (
     RAW_FILES,
     TABLES,
     RawDataError,
-    format_summary,
-    limits_table,
     load_raw,
-    summarize,
 )
 from dmfcflow.data.timeline import run_spans
 

@@ -53,7 +53,8 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
 
 
 def _validate(args: argparse.Namespace) -> int:
-    from dmfcflow.data.rawdata import format_summary, load_raw, summarize
+    from dmfcflow.data.raw_summary import format_summary, summarize
+    from dmfcflow.data.rawdata import load_raw
     from dmfcflow.workflow_support import write_json
 
     summary = summarize(load_raw(args.raw_dir))

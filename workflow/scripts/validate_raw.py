@@ -3,7 +3,8 @@
 import logging
 
 from dmfcflow.config import check_config_against_data
-from dmfcflow.data.rawdata import format_summary, load_raw, summarize
+from dmfcflow.data.raw_summary import format_summary, summarize
+from dmfcflow.data.rawdata import load_raw
 from dmfcflow.workflow_support import run, write_json
 
 
