@@ -19,7 +19,6 @@ import time
 
 import numpy as np
 import pandas as pd
-import statsmodels.api as sm
 
 from dmfcflow.identification.result import (
     FitResult,
@@ -49,6 +48,8 @@ POINT_COLUMNS = ("run_id", *OPERATING_POINT, "j_A_cm2")
 
 def fit_resistance(hfr: pd.DataFrame, k7_fixed: float) -> StageResult:
     """OLS of ``ln(asr)`` on ``1/T``; k7 held at ``k7_fixed``, k5 = exp(b0 - k7)."""
+    import statsmodels.api as sm  # lazy: 1.7 s of import for jobs that only plot
+
     for col in ("T_K", "asr_ohm_cm2"):
         if col not in hfr.columns:
             raise IdentificationError(f"hfr: missing column {col!r}")
@@ -93,6 +94,8 @@ def open_circuit_design(T_K, C_M_mol_L, F_A_sccm) -> np.ndarray:
 
 def fit_open_circuit(ocv: pd.DataFrame, V_th_V: float, voltage_column="V_comp_V") -> StageResult:
     """OLS of ``V_oc - V_th`` on ``[1, T, T ln C_M, T ln F_A]`` (statsmodels)."""
+    import statsmodels.api as sm  # lazy: 1.7 s of import for jobs that only plot
+
     for col in ("T_K", "C_M_mol_L", "F_A_sccm", voltage_column):
         if col not in ocv.columns:
             raise IdentificationError(f"open-circuit points: missing column {col!r}")
