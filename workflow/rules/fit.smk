@@ -45,6 +45,7 @@ rule fit_model:
         cv_n_starts=config["fit"]["cv_n_starts"],
         seed=config["fit"]["seed"],
         max_nfev=config["fit"]["max_nfev"],
+        max_points_per_run=config["fit"]["max_points_per_run"],
         train_purposes=config["fit"]["train_purposes"],
         validation_purposes=config["fit"]["validation_purposes"],
         box_grid_points=config["fit"]["box_grid_points"],

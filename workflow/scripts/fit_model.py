@@ -37,6 +37,7 @@ def main(snakemake):
         bounds=p.bounds,
         box_j_A_cm2=p.box_j_A_cm2,
         box_grid_points=p.box_grid_points,
+        max_points_per_run=p.max_points_per_run,
     )
     val = result.validation
     if val.empty:

@@ -8,6 +8,7 @@ import time
 
 import pandas as pd
 
+from dmfcflow.identification.binning import bin_curves
 from dmfcflow.identification.box import box_check
 from dmfcflow.identification.result import FitResult, IdentificationError, IdentificationResult
 from dmfcflow.identification.stages import fit_staged
@@ -40,13 +41,17 @@ def identify(
     bounds: dict,
     box_j_A_cm2,
     box_grid_points: int,
+    max_points_per_run: int = 200,
 ) -> IdentificationResult:
     """Staged fit on the training runs, CV, residuals of every run and the box check.
 
     ``comp`` is the compensated polarization table, ``hfr`` the resistance readings,
     ``published`` the parameter set that supplies the held-fixed values and the first
-    start; ``V_th_V`` in V, ``bounds`` the decision box, ``box_j_A_cm2`` in A/cm2.
+    start; ``V_th_V`` in V, ``bounds`` the decision box, ``box_j_A_cm2`` in A/cm2. Runs of
+    more than ``max_points_per_run`` points are binned onto a current grid first
+    (:mod:`dmfcflow.identification.binning`).
     """
+    comp, binning = bin_curves(comp, max_points_per_run)
     train = comp[comp["purpose"].isin(train_purposes)].reset_index(drop=True)
     if train.empty:
         raise IdentificationError(
@@ -79,7 +84,7 @@ def identify(
     t_total = time.perf_counter() - t0
     table = residual_table(comp, train, fit.params, cv_pred, train_purposes, validation_purposes)
     box = box_check(fit.params, bounds, box_j_A_cm2, box_grid_points)
-    summary = fit_summary(fit, table, cv, box, published.name)
+    summary = fit_summary(fit, table, cv, box, published.name) | {"binning": binning}
     return IdentificationResult(
         fit=fit,
         residuals=table,
