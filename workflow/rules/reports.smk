@@ -38,6 +38,8 @@ rule summary:
         curves=expand(CURVES, scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
+        # hashed into summary.json (which bench the plant checks ran on)
+        bench=BENCH_PARAMETERS,
     output:
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,

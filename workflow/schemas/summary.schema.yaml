@@ -64,6 +64,10 @@ properties:
     required: [runs_per_purpose, n_points, source]
     properties:
       raw_dir: {type: [string, "null"]}
+      raw_data_sha256: {type: [string, "null"], description: "SHA-256 over the raw folder's files (name and hash lines)"}
+      bench_parameters_sha256: {type: [string, "null"], description: SHA-256 of the bench parameter file}
+      validation_warnings: {type: array, items: {type: string}}
+      extrapolated_bounds: {type: object}
       runs_per_purpose: {type: object, additionalProperties: {type: integer}}
       n_points: {type: integer}
       source: {type: string, enum: [virtual bench, user data]}

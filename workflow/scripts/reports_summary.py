@@ -24,6 +24,7 @@ def main(snakemake):
         response=inp.response,
         coefficients=snakemake.params.coefficients,
         bench_truth=truth,
+        bench_parameters=inp.bench,
     )
     check_summary(json.loads(json.dumps(summary, default=float)), inp.schema)
     write_json(summary, snakemake.output.summary)

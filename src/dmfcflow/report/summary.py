@@ -7,6 +7,7 @@ plain paths and values (never the workflow's objects). The layout is documented 
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -15,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow import __version__
+from dmfcflow.data.raw_summary import file_sha256
 from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT, quantity, unit
 from dmfcflow.paper import paper, unoptimised_voltages
@@ -111,14 +113,30 @@ def scenario_summary(
     }
 
 
-def data_summary(validated: dict, bench_truth: dict | None) -> dict:
+def content_sha256(files: Mapping[str, dict]) -> str:
+    """One SHA-256 over a folder's files (``{name: {"sha256": ...}}`` of the validation
+    marker): the hash of the sorted ``name sha256`` lines, so any edit of any file shows."""
+    lines = "".join(f"{name} {files[name]['sha256']}\n" for name in sorted(files))
+    return hashlib.sha256(lines.encode()).hexdigest()
+
+
+def data_summary(
+    validated: dict, bench_truth: dict | None, bench_parameters_sha256: str | None = None
+) -> dict:
+    """What the run was made from: the raw folder (with its content hash), its runs, the
+    validation warnings and extrapolation flags, and the bench parameter file's hash."""
     runs = validated.get("runs", {})
+    checks = validated.get("config_checks", {})
     return {
         "raw_dir": validated.get("raw_dir"),
+        "raw_data_sha256": content_sha256(validated["files"]) if "files" in validated else None,
         "runs_per_purpose": runs.get("per_purpose", runs.get("counts_per_purpose")),
         "n_points": validated.get("polarization", {}).get("n_points"),
         "source": "virtual bench" if bench_truth else "user data",
         "bench_generator_version": (bench_truth or {}).get("generator_version"),
+        "bench_parameters_sha256": bench_parameters_sha256,
+        "validation_warnings": list(validated.get("warnings", [])),
+        "extrapolated_bounds": dict(checks.get("extrapolation", {})),
     }
 
 
@@ -362,6 +380,7 @@ def build_summary(
     response: str | Path,
     coefficients: str,
     bench_truth: dict | None = None,
+    bench_parameters: str | Path | None = None,
 ) -> tuple[dict, pd.DataFrame]:
     """summary.json's content and the paper-comparison table from the stage artifacts.
 
@@ -371,7 +390,8 @@ def build_summary(
     marker, the degradation, fit and crossover JSONs, the sensitivity paper comparison
     and the response table (docs/output_contract.md). ``coefficients`` names the active
     coefficient set (config ``model.coefficients``); ``bench_truth`` is the virtual
-    bench's truth document when the data came from the bench.
+    bench's truth document when the data came from the bench, ``bench_parameters`` the
+    bench parameter file the plant checks ran on (its hash goes into ``data``).
     """
     missing = sorted(set(scenarios) - set(curves))
     if missing:
@@ -391,7 +411,11 @@ def build_summary(
                 n: r["pointwise_reachable"] for n, r in audit_doc["scenarios"].items()
             },
         },
-        "data": data_summary(_json(validated), bench_truth),
+        "data": data_summary(
+            _json(validated),
+            bench_truth,
+            None if bench_parameters is None else file_sha256(bench_parameters),
+        ),
         "degradation": degradation_summary(_json(degradation)),
         "fit": fit_summary(_json(fit), _json(crossover)),
         "scenarios": {name: _json(path) for name, path in scenarios.items()},
