@@ -148,7 +148,7 @@ def measure_dense(raw_dir: str, config: dict, rows: int) -> dict:
             bounds=config["bounds"],
             box_j_A_cm2=fit_cfg["box_j_A_cm2"],
             box_grid_points=fit_cfg["box_grid_points"],
-            max_points_per_run=fit_cfg.get("max_points_per_run", 200),
+            max_points_per_run=fit_cfg.get("max_points_per_run", 100),
         )
         t3 = time.perf_counter()
     binning = result.summary["binning"]

@@ -58,7 +58,7 @@ fit:
   max_nfev: 400
   # Runs with more points than this are binned onto a current grid before the fit (bin
   # means), so densely logged campaigns (1 Hz) fit as fast as the shipped one.
-  max_points_per_run: 200
+  max_points_per_run: 100
   # Run purposes the model is trained on, and those it is validated against.
   train_purposes: [design, degradation]
   validation_purposes: [validation]

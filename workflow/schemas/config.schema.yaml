@@ -184,7 +184,7 @@ properties:
         type: integer
         minimum: 2
         description: Runs with more points than this (dense logging, e.g. 1 Hz) are binned onto this many equal-width current bins per run before the fit (bin means; the j = 0 points of a run become one point). Runs with fewer points are used as they are; fit_summary.json lists the binned runs under "binning".
-        default: 200
+        default: 100
       train_purposes:
         type: array
         items: {type: string, enum: [design, degradation, validation, reference]}

@@ -41,7 +41,7 @@ def identify(
     bounds: dict,
     box_j_A_cm2,
     box_grid_points: int,
-    max_points_per_run: int = 200,
+    max_points_per_run: int = 100,
 ) -> IdentificationResult:
     """Staged fit on the training runs, CV, residuals of every run and the box check.
 
