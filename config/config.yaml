@@ -1,5 +1,5 @@
 # dmfcflow configuration. Every key is documented (with its default) in
-# workflow/schemas/config.schema.yaml and in the README's "Configuration" section.
+# workflow/schemas/config.schema.yaml and in config/README.md.
 
 # Folder with the raw test runs (data contract: README "Raw data").
 raw_dir: data/raw

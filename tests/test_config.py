@@ -117,15 +117,15 @@ def test_workflow_refuses_a_bad_config(tmp_path):
     assert "scenarios.tight_band.band_pct" in proc.stdout + proc.stderr
 
 
-def test_readme_config_table_is_generated_from_the_schema():
+def test_config_readme_table_is_generated_from_the_schema():
     from dmfcflow.config import schema_markdown
 
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "config" / "README.md").read_text()
     start = readme.index("<!-- config-table:start -->") + len("<!-- config-table:start -->")
     table = readme[start : readme.index("<!-- config-table:end -->")].strip()
     expected = schema_markdown(yaml.safe_load(SCHEMA.read_text())).strip()
     assert table == expected, (
-        "README config table is stale: regenerate with "
+        "config/README.md table is stale: regenerate with "
         "`python -m dmfcflow.config workflow/schemas/config.schema.yaml`"
     )
 
