@@ -83,7 +83,8 @@ def rules(tmp_path_factory):
         workflow = api.workflow(
             resource_settings=ResourceSettings(), snakefile=repo / "Snakefile", workdir=repo
         )
-        yield {name: workflow._workflow.get_rule(name) for name in NOTEBOOKS.values()}
+        found = {name: workflow._workflow.get_rule(name) for name in NOTEBOOKS.values()}
+        yield found | {"_repo": repo}
 
 
 @pytest.mark.parametrize("notebook", sorted(NOTEBOOKS))
@@ -118,7 +119,8 @@ def test_notebook_opens_only_its_parameters(notebook):
 def test_notebook_reads_exactly_its_rules_inputs(notebook, rules):
     rule = rules[NOTEBOOKS[notebook]]
     inputs = dict(rule.input.items())
-    assert inputs.pop("notebook") == f"workflow/notebooks/{notebook}"
+    # resolved from the workflow's own folder (so it also runs as a module)
+    assert inputs.pop("notebook") == str(rules["_repo"] / "workflow/notebooks" / notebook)
     params = notebook_parameters(ROOT / "workflow/notebooks" / notebook)
     path_params = {k: v for k, v in params.items() if _looks_like_path(str(v))}
     assert set(path_params) == set(inputs), (

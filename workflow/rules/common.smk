@@ -94,6 +94,16 @@ BENCH_PARAMETERS = config["bench"].get("parameters") or str(
     files("dmfcflow") / "bench" / "calibrated.yaml"
 )
 
+# Files that ship with the workflow (notebooks, schemas), resolved from this file's own
+# location, so that the workflow also runs as another workflow's `module`.
+WORKFLOW_DIR = Path(workflow.current_basedir.get_path_or_uri(secret_free=True)).parent
+
+
+def workflow_file(relative):
+    """Absolute path of a file inside the workflow folder (e.g. "notebooks/x.ipynb")."""
+    return str(WORKFLOW_DIR / relative)
+
+
 # Each rule file registers its final outputs here; `rule all` asks for all of them.
 STAGE_TARGETS = {}
 

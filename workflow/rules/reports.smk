@@ -36,7 +36,7 @@ rule summary:
         response=RESPONSE_TABLE,
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
-        schema="workflow/schemas/summary.schema.yaml",
+        schema=workflow_file("schemas/summary.schema.yaml"),
         truth=bench_truth_file,
         # hashed into summary.json (which bench the plant checks ran on)
         bench=BENCH_PARAMETERS,
@@ -56,7 +56,7 @@ rule summary:
 
 rule render_scenario_report:
     input:
-        notebook="workflow/notebooks/scenario.ipynb",
+        notebook=workflow_file("notebooks/scenario.ipynb"),
         summary=SCENARIO_SUMMARY,
         certification=CERTIFICATION,
         strategies_figure=STRATEGIES_FIGURE,
@@ -85,7 +85,7 @@ rule render_scenario_report:
 
 rule render_campaign_report:
     input:
-        notebook="workflow/notebooks/campaign.ipynb",
+        notebook=workflow_file("notebooks/campaign.ipynb"),
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
         paper_points=AUDIT_PAPER_POINTS,
