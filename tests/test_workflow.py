@@ -8,6 +8,7 @@ rewrite their CSV/JSON artifacts byte for byte (notebooks and HTML carry timesta
 """
 
 import json
+import shutil
 import subprocess
 import sys
 import time
@@ -241,3 +242,35 @@ def test_forced_rerun_rewrites_identical_bytes(run):
     differing = [k for k in before if before[k] != after[k]]
     assert not differing, f"a forced rerun changed artifacts: {differing}"
     _snakemake(d, "--touch")  # the rewritten files are newer: mark the rest up to date again
+
+
+HOST_SNAKEFILE = """\
+configfile: "config/config.yaml"
+
+
+module dmfcflow:
+    snakefile:
+        "{snakefile}"
+    config:
+        config
+{prefix}
+
+use rule * from dmfcflow as dmfc_*
+"""
+
+
+@pytest.mark.parametrize("prefix", ["", "dmfc"])
+def test_workflow_runs_as_a_module_of_another_workflow(run, tmp_path, prefix):
+    """A host workflow uses dmfcflow through `module` (with and without `prefix:`) and
+    writes the same summary.json as the session's own run."""
+    d, _ = run
+    host = tmp_path / "host"
+    host.mkdir()
+    for name in ("config", "data"):
+        shutil.copytree(d / name, host / name)
+    prefix_line = f'    prefix:\n        "{prefix}"' if prefix else ""
+    snakefile = HOST_SNAKEFILE.format(snakefile=d / "Snakefile", prefix=prefix_line)
+    (host / "Snakefile").write_text(snakefile)
+    target = f"{prefix}/results/summary.json" if prefix else "results/summary.json"
+    _snakemake(host, target)
+    assert (host / target).read_bytes() == (d / "results/summary.json").read_bytes()

@@ -90,8 +90,8 @@ CAMPAIGN_REPORT = "results/reports/campaign.html"
 
 # The virtual bench's parameter file: the configured one, or the calibrated set shipped in
 # the package. Rules that run the bench take it as an input, so a recalibration reruns them.
-BENCH_PARAMETERS = config["bench"].get("parameters") or str(
-    files("dmfcflow") / "bench" / "calibrated.yaml"
+BENCH_PARAMETERS = local(
+    config["bench"].get("parameters") or str(files("dmfcflow") / "bench" / "calibrated.yaml")
 )
 
 # Files that ship with the workflow (notebooks, schemas), resolved from this file's own
@@ -109,8 +109,9 @@ STAGE_TARGETS = {}
 
 
 def raw_file(name, ext="csv"):
-    """Path of a raw-data file in the configured raw_dir."""
-    return str(RAW_DIR / f"{name}.{ext}")
+    """Path of a raw-data file in the configured raw_dir (relative to the working
+    directory: marked local, so a host workflow's module prefix does not move it)."""
+    return local(str(RAW_DIR / f"{name}.{ext}"))
 
 
 def raw_files():
@@ -135,7 +136,7 @@ def all_targets(wildcards):
 def bench_truth_file(wildcards):
     """The virtual bench's truth file, when the raw data come from the bench."""
     path = RAW_DIR / "bench_truth.json"
-    return [str(path)] if path.exists() else []
+    return [local(str(path))] if path.exists() else []
 
 
 def papermill_parameters(wildcards, input):
