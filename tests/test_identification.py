@@ -15,6 +15,7 @@ import pandas as pd
 import pytest
 
 from dmfcflow import identification as idf
+from dmfcflow.identification.bench_comparison import bench_comparison, bench_grid
 from dmfcflow.identification.stages import open_circuit_design
 from dmfcflow.identification.varpro import ClosedCircuitData, design_matrix
 from dmfcflow.model.parameters import published_parameters
@@ -307,8 +308,8 @@ def test_bench_comparison_uses_the_parameter_file_it_is_given(tmp_path):
     doc["name"] = "more resistive bench"
     modified = tmp_path / "bench.yaml"
     modified.write_text(yaml.safe_dump(doc))
-    base = idf.bench_grid(PUB, str(shipped), BOX, j_A_cm2=0.04, n_per_axis=2)
-    other = idf.bench_grid(PUB, modified, BOX, j_A_cm2=0.04, n_per_axis=2)
+    base = bench_grid(PUB, str(shipped), BOX, j_A_cm2=0.04, n_per_axis=2)
+    other = bench_grid(PUB, modified, BOX, j_A_cm2=0.04, n_per_axis=2)
     # same grid and the same model voltages; only the bench side changes
     np.testing.assert_array_equal(base["V_model_V"], other["V_model_V"])
     both = np.isfinite(base["V_bench_V"]) & np.isfinite(other["V_bench_V"])
@@ -316,8 +317,8 @@ def test_bench_comparison_uses_the_parameter_file_it_is_given(tmp_path):
     # three times the resistance: a lower bench voltage at every point
     drop = (base["V_bench_V"] - other["V_bench_V"])[both]
     assert (drop > 1e-3).all()
-    a = idf.bench_comparison(base, 2)
-    b = idf.bench_comparison(other, 2)
+    a = bench_comparison(base, 2)
+    b = bench_comparison(other, 2)
     assert a["n_points"] == b["n_points"] == 16
     assert a["rmse_model_minus_bench_V"] != pytest.approx(b["rmse_model_minus_bench_V"], rel=1e-3)
     # the summary is the grid's: RMSE over the points where both are finite

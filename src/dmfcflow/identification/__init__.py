@@ -7,11 +7,11 @@ degradation-compensated curves, then uncertainty, cross-validation and figures.
 Modules: :mod:`~.stages` (the three stages), :mod:`~.varpro` (variable projection of the
 closed-circuit stage), :mod:`~.uncertainty`, :mod:`~.validation` (predictions, CV,
 residuals), :mod:`~.box` (decision-box check), :mod:`~.bench_comparison` (model against
-the virtual bench), :mod:`~.figures`, :mod:`~.result` (result types) and
+the virtual bench; imported from its module, so the fit does not load the bench),
+:mod:`~.figures`, :mod:`~.result` (result types) and
 :mod:`~.pipeline` (:func:`identify`, the whole stage).
 """
 
-from dmfcflow.identification.bench_comparison import bench_comparison, bench_grid
 from dmfcflow.identification.box import box_check
 from dmfcflow.identification.figures import plot_parity, plot_runs, plot_validation
 from dmfcflow.identification.pipeline import fit_summary, identify
@@ -44,8 +44,6 @@ __all__ = [
     "IdentificationError",
     "IdentificationResult",
     "StageResult",
-    "bench_comparison",
-    "bench_grid",
     "box_check",
     "coefficient_table",
     "cross_validate",

@@ -1,0 +1,66 @@
+"""The package source files a script runs: what a workflow job's code depends on.
+
+A rule declares these files as inputs (``code=`` in the rule files), so that editing the
+package reruns exactly the jobs whose scripts import the edited module, directly or
+through other package modules (lazy imports inside functions count too). The imports
+are read with :mod:`ast`, nothing is imported.
+"""
+
+from __future__ import annotations
+
+import ast
+from functools import cache
+from importlib.util import find_spec
+from pathlib import Path
+
+PACKAGE = "dmfcflow"
+
+
+def package_root() -> Path:
+    """The folder of the installed ``dmfcflow`` package (editable or not)."""
+    return Path(find_spec(PACKAGE).origin).parent
+
+
+def _imports(path: Path) -> set[str]:
+    """Absolute names the file imports, with ``from a import b`` also giving ``a.b``."""
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.add(node.module)
+            names |= {f"{node.module}.{alias.name}" for alias in node.names}
+    return {n for n in names if n == PACKAGE or n.startswith(PACKAGE + ".")}
+
+
+def _module_file(name: str) -> Path | None:
+    """The file of package module ``name``; None when ``name`` is not a module."""
+    path = package_root().joinpath(*name.split(".")[1:])
+    if (path / "__init__.py").is_file():
+        return path / "__init__.py"
+    return path.with_suffix(".py") if path.with_suffix(".py").is_file() else None
+
+
+def _with_parents(name: str) -> list[str]:
+    """``a.b.c`` -> ``a, a.b, a.b.c``: importing a module runs its packages' __init__."""
+    parts = name.split(".")
+    return [".".join(parts[: i + 1]) for i in range(len(parts))]
+
+
+@cache
+def _closure(path: Path) -> frozenset[Path]:
+    seen: set[Path] = set()
+    todo = [path]
+    while todo:
+        for name in _imports(todo.pop()):
+            for module in _with_parents(name):
+                file = _module_file(module)
+                if file is not None and file not in seen:
+                    seen.add(file)
+                    todo.append(file)
+    return frozenset(seen)
+
+
+def package_sources(script: str | Path) -> list[str]:
+    """Sorted paths of every package file ``script`` runs when it is executed."""
+    return sorted(str(p) for p in _closure(Path(script).resolve()))

@@ -1,0 +1,51 @@
+"""The package files each workflow script depends on (dmfcflow.sources)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from dmfcflow.sources import package_root, package_sources
+
+SCRIPTS = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
+
+
+def _relative(paths):
+    root = package_root()
+    return {str(Path(p).relative_to(root)) for p in paths}
+
+
+def test_a_script_depends_on_what_it_imports_and_nothing_else(tmp_path):
+    script = tmp_path / "job.py"
+    script.write_text(
+        "from dmfcflow.model.quantities import label\n"
+        "def main():\n"
+        "    from dmfcflow.errors import DmfcflowError  # lazy imports count\n"
+    )
+    files = _relative(package_sources(script))
+    assert files == {
+        "__init__.py",
+        "errors.py",
+        "model/__init__.py",
+        "model/quantities.py",
+    }
+
+
+def test_transitive_imports_are_followed():
+    files = _relative(package_sources(SCRIPTS / "fit_model.py"))
+    # the script imports dmfcflow.identification, whose __init__ imports its stages,
+    # which import the model: all of them are the job's code
+    for name in (
+        "identification/__init__.py",
+        "identification/stages.py",
+        "identification/varpro.py",
+        "model/semi_empirical.py",
+        "workflow_support.py",
+    ):
+        assert name in files, name
+    # the fit does not run the optimisers or the bench
+    assert not any(f.startswith(("strategy/", "bench/")) for f in files)
+
+
+def test_sources_are_sorted_and_exist():
+    files = package_sources(SCRIPTS / "validate_raw.py")
+    assert files == sorted(files) and all(Path(f).is_file() for f in files)
