@@ -1,6 +1,7 @@
-# Virtual test bench (SPEC §4): calibration of its physical parameters and regeneration
-# of the shipped campaign. Target `snakemake bench` (not part of `all`): it regenerates
-# data/raw/ into results/bench/raw/ and checks that the bytes match the shipped files.
+# Virtual test bench: calibration of its physical parameters, the paper's stated voltages
+# against the old (bench_v1) and the calibrated bench, and regeneration of the shipped
+# campaign. Target `snakemake bench` (not part of `all`): it regenerates data/raw/ into
+# results/bench/raw/ and checks that the bytes match the shipped files.
 
 BENCH_RAW = "results/bench/raw"
 BENCH_FILES = [
@@ -23,19 +24,36 @@ rule bench_calibrate:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        max_nfev=600,
+        max_nfev=400,
+        # profile intervals: trial points per side and evaluations per re-optimisation
+        profile_points=4,
+        profile_nfev=20,
     script:
         "../scripts/bench_calibrate.py"
 
 
+rule bench_paper_comparison:
+    input:
+        BENCH_PARAMETERS,
+    output:
+        table="results/bench/paper_comparison.csv",
+        figure="results/bench/paper_comparison.png",
+        strategies="results/bench/paper_strategies.csv",
+    log:
+        "logs/bench/bench_paper_comparison.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        # label -> bench parameter set (a shipped name or a path)
+        sets={"v1": "bench_v1", "v2": BENCH_PARAMETERS},
+    script:
+        "../scripts/bench_paper_comparison.py"
+
+
 rule bench_campaign:
     input:
-        # the bench parameter YAML, when it is not the calibrated set shipped in the package
-        lambda wildcards: (
-            [config["bench"]["parameters"]]
-            if config["bench"].get("parameters")
-            else []
-        ),
+        # the bench parameter YAML (configured name or path, or the shipped calibrated set)
+        BENCH_PARAMETERS,
     output:
         [f"{BENCH_RAW}/{name}" for name in BENCH_FILES],
     log:
@@ -44,7 +62,7 @@ rule bench_campaign:
         "../envs/dmfcflow.yaml"
     params:
         settings={k: v for k, v in config["bench"].items() if k != "parameters"},
-        parameters=config["bench"].get("parameters", ""),
+        parameters=BENCH_PARAMETERS,
     script:
         "../scripts/bench_campaign.py"
 
@@ -67,3 +85,4 @@ rule bench:
     input:
         "results/bench/regeneration.json",
         "results/bench/calibration.json",
+        "results/bench/paper_comparison.png",

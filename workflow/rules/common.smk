@@ -1,7 +1,7 @@
 # Helpers shared by all stage files (configuration checks, paths, targets).
-from importlib.resources import files
 from pathlib import Path
 
+from dmfcflow.bench.parameters import bench_parameter_file
 from dmfcflow.config import check_config
 
 check_config(config)
@@ -17,11 +17,10 @@ VALIDATED = "results/validated/raw_data.json"
 # The coefficient table every downstream stage uses (fitted or published, per config).
 ACTIVE_COEFFICIENTS = "results/model/coefficients.csv"
 
-# The virtual bench's parameter file: the configured one, or the calibrated set shipped in
-# the package. Rules that run the bench take it as an input, so a recalibration reruns them.
-BENCH_PARAMETERS = config["bench"].get("parameters") or str(
-    files("dmfcflow") / "bench" / "calibrated.yaml"
-)
+# The virtual bench's parameter file: the configured one (a shipped set's name or a path),
+# or the calibrated set shipped in the package. Rules that run the bench take it as an
+# input, so a recalibration reruns them.
+BENCH_PARAMETERS = str(bench_parameter_file(config["bench"].get("parameters")))
 
 # Each rule file registers its final outputs here; `rule all` asks for all of them.
 STAGE_TARGETS = {}

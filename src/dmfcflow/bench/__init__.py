@@ -4,6 +4,7 @@ The bench stands in for the paper's laboratory rig (its raw data are not public)
 its 3-D CFD model. Public interface::
 
     from dmfcflow.bench import load_bench_parameters, simulate, polarization_curve
+    load_bench_parameters("bench_v1")  # the first bench, kept for comparison
 
 See :mod:`dmfcflow.bench.cell` (through-plane model, with equations and references),
 :mod:`dmfcflow.bench.channel` (along-channel solve), :mod:`dmfcflow.bench.dynamics`,
@@ -20,7 +21,13 @@ from dmfcflow.bench.channel import (
     simulate,
     solve,
 )
-from dmfcflow.bench.parameters import BenchParameterError, BenchParameters, load_bench_parameters
+from dmfcflow.bench.parameters import (
+    BenchParameterError,
+    BenchParameters,
+    available_parameter_sets,
+    bench_parameter_file,
+    load_bench_parameters,
+)
 
 __all__ = [
     "BenchInputError",
@@ -28,6 +35,8 @@ __all__ = [
     "BenchParameters",
     "BenchSolution",
     "SteadyState",
+    "available_parameter_sets",
+    "bench_parameter_file",
     "limiting_current_density",
     "load_bench_parameters",
     "polarization_curve",

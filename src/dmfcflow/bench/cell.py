@@ -22,24 +22,44 @@ which reaches zero at the local limiting current ``j_lim = 6F k_ad c_ch``.
 
 Kinetics (Butler-Volmer in asinh form; Tafel far from equilibrium)::
 
-    eta_a = b_a asinh( j / (2 j0_a (c_cl/c_ref)^gamma) ),  b_a = RT/(alpha_a F)       (4)
-    eta_c = b_c asinh( (j + j_x) / (2 j0_c x_O2,cl/x_air) ),  j_x = 6F N_cross      (5)
-    x_O2,cl = x_O2,ch - (j + j_x)/(4F h_O2),  h_O2 ~ F_A^beta                      (6)
+    eta_a = b_a asinh( j / (2 j0_a,eff) ),  b_a = RT/(alpha_a F)                     (4)
+    j0_a,eff = j0_a [ (c_cl/c_ref) (1 + K c_ref)/(1 + K c_cl) ]^gamma                (4a)
+    eta_c = b_c asinh( (j + j_x) / (2 j0_c (x_O2,cl/x_air) / (1 + k_b N_cross)) )    (5)
+    x_O2,cl = x_O2,ch - (j + j_x)/(4F h_O2),  j_x = 6F N_cross                        (6)
 
-The cathode carries the crossover current j_x (methanol oxidised on Pt in parallel with
-oxygen reduction: the mixed potential that lowers the open-circuit voltage). The cell
-voltage of a segment is (Garcia et al. 2004; Barbir, PEM Fuel Cells, 2nd ed., 2013)::
+(4a) is Langmuir adsorption of methanol on Pt-Ru (first order in dilute feed, saturating
+at high concentration; K = 0 is the power law). The cathode carries the crossover current
+j_x (methanol oxidised on Pt in parallel with oxygen reduction: the mixed potential that
+lowers the open-circuit voltage), and the intermediates of that oxidation block Pt sites:
+the factor 1/(1 + k_b N_cross) of (5), a Langmuir coverage growing with the crossover
+flux (Liu and Wang 2007; Yan et al. 2015). Oxygen reaches the catalyst through the dry
+diffusion and catalyst layers, h_dry = c_gas/R_O2, partly filled with liquid water::
+
+    h_O2 = h_dry (F_A/F_A,ref)^beta (1 - s)^n                                         (6a)
+    N_liq = N_perm + (n_d + 1/2) j/F - n_air p_sat(T)/((p - p_sat(T)) A)  (>= 0)      (8)
+    s = k_s N_liq / (1 + k_s N_liq)                                                   (9)
+
+the water balance of the cathode: permeation from the liquid-fed anode, drag and
+product water in, evaporation into the air (leaving saturated) out; what stays liquid
+floods the layer. The air flow (and the temperature, through p_sat) act on the voltage
+through (8): more air, less liquid, more oxygen at the catalyst. The cell voltage of a
+segment is (Garcia et al. 2004; Barbir, PEM Fuel Cells, 2nd ed., 2013)::
 
     V = E_rev(T) - eta_a - eta_c - ASR(T) j                                           (7)
 
 with E_rev = 1.21 V at 298.15 K and dE/dT = dS/(6F) = -1.4e-4 V/K (liquid methanol,
 liquid water). Exchange current densities, diffusivities, the drag coefficient and the ASR
-follow Arrhenius laws about T_ref = 323.15 K.
+follow Arrhenius laws about T_ref = 323.15 K. The open-circuit voltage is (7) at j = 0:
+the mixed potential of (5) with j_x alone, no window.
 
 References: K. Scott, W. Taama, P. Argyropoulos, J. Power Sources 79 (1999) 43-59;
 A. A. Kulikovsky, J. Electrochem. Soc. 150 (2003) A1432; B. L. Garcia, V. A.
 Sethuraman, J. W. Weidner, R. E. White, R. Dougal, J. Fuel Cell Sci. Technol. 1 (2004)
-43-48; X. Ren, T. E. Springer, S. Gottesfeld, J. Electrochem. Soc. 147 (2000) 92-98.
+43-48; X. Ren, T. E. Springer, S. Gottesfeld, J. Electrochem. Soc. 147 (2000) 92-98;
+F. Liu, C. Y. Wang, J. Electrochem. Soc. 154 (2007) B514; J. H. Nam, M. Kaviany, Int. J.
+Heat Mass Transfer 46 (2003) 4595; D. R. Baker et al., J. Electrochem. Soc. 156 (2009)
+B991; J. P. Meyers, J. Newman, J. Electrochem. Soc. 149 (2002) A718; A. L. Buck, J. Appl.
+Meteorol. 20 (1981) 1527.
 """
 
 from __future__ import annotations
@@ -88,16 +108,59 @@ def anode_mass_transfer(T_K, F_M_ccm, p: BenchParameters):
     return 1.0 / (1.0 / k_ch + 1.0 / k_gdl)
 
 
-def cathode_mass_transfer(F_A_sccm, p: BenchParameters):
-    """Oxygen mass-transfer coefficient channel -> cathode catalyst, h_O2 (mol/(s cm2)).
+def saturation_pressure_Pa(T_K):
+    """Saturation vapour pressure of water (Pa), Buck (1981) equation over liquid water.
 
-    ``h_O2 = h_ref (F_A/F_A,ref)^beta``: convective transfer in the channel and the removal
-    of liquid water from the cathode diffusion layer both improve with the air flow
-    (beta = 1/3 for Leveque; larger when flooding dominates).
+    A. L. Buck, J. Appl. Meteorol. 20 (1981) 1527-1532; 12.35 kPa at 323.15 K.
     """
-    return p.h_O2_mol_s_cm2 * (np.asarray(F_A_sccm, dtype=float) / p.F_A_ref_sccm) ** (
+    t = np.asarray(T_K, dtype=float) - 273.15
+    return 611.21 * np.exp((18.678 - t / 234.5) * (t / (257.14 + t)))
+
+
+def cathode_liquid_flux(j_A_cm2, T_K, F_A_sccm, p: BenchParameters):
+    """Liquid water the air cannot carry away, per active area (mol/(s cm2)), eq. (8).
+
+    Water reaches the cathode by permeation through the membrane from the liquid-fed
+    anode (``N_perm``, Arrhenius like methanol diffusion), by electro-osmotic drag
+    (n_d per proton) and from oxygen reduction (1/2 per proton); the air leaves saturated
+    at the cell temperature, so it evaporates at most ``n_air p_sat/(p - p_sat)``. The
+    rest stays liquid.
+    """
+    j = np.asarray(j_A_cm2, dtype=float)
+    n_d = arrhenius(p.drag_water_ref, p.E_drag_K, T_K)
+    perm = arrhenius(p.water_permeation_mol_s_cm2, p.E_membrane_K, T_K)
+    water_in = perm + (n_d + 0.5) * j / F
+    p_sat = saturation_pressure_Pa(T_K)
+    ratio = np.where(
+        p_sat < p.cathode_pressure_Pa, p_sat / (p.cathode_pressure_Pa - p_sat + 1e-300), np.inf
+    )
+    vapour = air_molar_flow(F_A_sccm) * ratio / p.active_area_cm2
+    return np.maximum(water_in - vapour, 0.0)
+
+
+def cathode_saturation(j_A_cm2, T_K, F_A_sccm, p: BenchParameters):
+    """Liquid saturation of the cathode diffusion layer, s = kN/(1 + kN) in [0, 1), eq. (9)."""
+    kn = p.flooding_coefficient_cm2_s_mol * cathode_liquid_flux(j_A_cm2, T_K, F_A_sccm, p)
+    return kn / (1.0 + kn)
+
+
+def cathode_mass_transfer(F_A_sccm, p: BenchParameters, T_K=T_REF_K, j_A_cm2=0.0):
+    """Oxygen transport coefficient channel -> cathode catalyst, h_O2 (mol/(s cm2)), eq. (6).
+
+    ``h_O2 = h_dry (F_A/F_A,ref)^beta (1 - s)^n``: the dry diffusion and catalyst layers
+    (``h_dry = c_gas/R_O2``, R_O2 ~ 0.3-3 s/cm) lose pore space to liquid water (Nam and
+    Kaviany: n = 2). The saturation ``s`` of eq. (9) grows with the current (drag and
+    product water) and falls with the air flow and the temperature (evaporation), so the
+    air flow acts on the voltage through the cathode water balance. ``j_A_cm2`` is the
+    cell's mean current density (the water balance is lumped over the cell).
+    """
+    h = p.h_O2_mol_s_cm2 * (np.asarray(F_A_sccm, dtype=float) / p.F_A_ref_sccm) ** (
         p.h_O2_flow_exponent
     )
+    if p.flooding_coefficient_cm2_s_mol > 0:
+        s = cathode_saturation(j_A_cm2, T_K, F_A_sccm, p)
+        h = h * (1.0 - s) ** p.flooding_exponent
+    return h
 
 
 @dataclass(frozen=True)
@@ -115,12 +178,19 @@ class SegmentProperties:
     E_rev: np.ndarray  # V
     c_ref: float  # mol/cm3
     order_a: float
+    K_ads: float  # cm3/mol (Langmuir adsorption constant of methanol; 0 = power law)
     x_air: float
     h_O2: np.ndarray  # mol/(s cm2)
+    kappa_block: float  # s cm2/mol
 
 
-def segment_properties(T_K, F_M_ccm, F_A_sccm, p: BenchParameters) -> SegmentProperties:
-    """Temperature- and flow-dependent properties of the through-plane model."""
+def segment_properties(
+    T_K, F_M_ccm, F_A_sccm, p: BenchParameters, j_cell_A_cm2=0.0
+) -> SegmentProperties:
+    """Temperature-, flow- and (cathode water) current-dependent properties of the model.
+
+    ``j_cell_A_cm2`` is the cell's mean current density of the request (for eq. 9).
+    """
     T = np.asarray(T_K, dtype=float)
     RT_F = R_J_MOL_K * T / F
     n_d = arrhenius(p.drag_water_ref, p.E_drag_K, T)
@@ -136,8 +206,10 @@ def segment_properties(T_K, F_M_ccm, F_A_sccm, p: BenchParameters) -> SegmentPro
         E_rev=reversible_voltage(T, p),
         c_ref=p.c_ref_mol_L * 1e-3,
         order_a=p.order_anode,
+        K_ads=p.methanol_adsorption_L_mol * 1e3,
         x_air=p.x_O2_air,
-        h_O2=cathode_mass_transfer(F_A_sccm, p),
+        h_O2=cathode_mass_transfer(F_A_sccm, p, T, j_cell_A_cm2),
+        kappa_block=p.blocking_coefficient_cm2_s_mol,
     )
 
 
@@ -162,6 +234,17 @@ def interface_concentration(j, c_ch, s: SegmentProperties):
 def crossover_flux(j, c_cl, s: SegmentProperties):
     """Methanol crossover flux N_cross (mol/(s cm2)), eq. (2)."""
     return membrane_transfer(j, s)[0] * c_cl
+
+
+def anode_exchange(c_cl, s: SegmentProperties):
+    """Effective anode exchange current density (A/cm2) at interface methanol c_cl, eq. (4a).
+
+    ``j0_a (c/c_ref)^gamma ((1 + K c_ref)/(1 + K c))^gamma``: Langmuir adsorption of
+    methanol on Pt-Ru (Meyers and Newman 2002; Garcia et al. 2004), first order in dilute
+    feed and saturating at high concentration; K = 0 gives the power law of v1.
+    """
+    K = s.K_ads
+    return s.j0_a * ((c_cl / s.c_ref) * (1.0 + K * s.c_ref) / (1.0 + K * c_cl)) ** s.order_a
 
 
 def local_limit(c_ch, x_ch, s: SegmentProperties):
@@ -200,8 +283,8 @@ def segment_voltage(j, c_ch, x_ch, s: SegmentProperties):
     n_x = K * c_cl
     i_c = j + SIX_F * n_x
     x_cl = x_ch - i_c / (FOUR_F * s.h_O2)
-    sa = 2.0 * s.j0_a * (c_cl / s.c_ref) ** s.order_a
-    sc = 2.0 * s.j0_c * (x_cl / s.x_air)
+    sa = 2.0 * anode_exchange(c_cl, s)
+    sc = 2.0 * s.j0_c * (x_cl / s.x_air) / (1.0 + s.kappa_block * n_x)
     V = s.E_rev - s.b_a * np.arcsinh(j / sa) - s.b_c * np.arcsinh(i_c / sc) - s.asr * j
     return V, c_cl, n_x
 
@@ -223,8 +306,9 @@ def segment_jacobian(j, c_ch, x_ch, s: SegmentProperties):
     n_x = km * c_cl
     i_c = j + SIX_F * n_x
     x_cl = x_ch - i_c / (FOUR_F * s.h_O2)
-    sa = 2.0 * s.j0_a * (c_cl / s.c_ref) ** s.order_a
-    sc = 2.0 * s.j0_c * (x_cl / s.x_air)
+    blocked = 1.0 + s.kappa_block * n_x
+    sa = 2.0 * anode_exchange(c_cl, s)
+    sc = 2.0 * s.j0_c * (x_cl / s.x_air) / blocked
     z_a = j / sa
     z_c = i_c / sc
     ga = s.b_a / np.sqrt(1.0 + z_a * z_a)
@@ -232,18 +316,22 @@ def segment_jacobian(j, c_ch, x_ch, s: SegmentProperties):
     V = s.E_rev - s.b_a * np.arcsinh(z_a) - s.b_c * np.arcsinh(z_c) - s.asr * j
     # d/dj at fixed channel state
     dc_j = (-1.0 / SIX_F - dK * c_cl) / denom
-    di_j = 1.0 + SIX_F * (dK * c_cl + km * dc_j)
+    dn_j = dK * c_cl + km * dc_j
+    di_j = 1.0 + SIX_F * dn_j
     dx_j = -di_j / (FOUR_F * s.h_O2)
+    kb = s.kappa_block / blocked
+    order = s.order_a / (1.0 + s.K_ads * c_cl)  # d ln(j0_a,eff) / d ln(c_cl)
     dV_j = (
-        -ga * (1.0 / sa - z_a * s.order_a * dc_j / c_cl)
-        - gc * (di_j / sc - z_c * dx_j / x_cl)
+        -ga * (1.0 / sa - z_a * order * dc_j / c_cl)
+        - gc * (di_j / sc - z_c * (dx_j / x_cl - kb * dn_j))
         - s.asr
     )
     # d/dc_ch at fixed j
     dc_c = s.k_ad / denom
-    di_c = SIX_F * km * dc_c
+    dn_c = km * dc_c
+    di_c = SIX_F * dn_c
     dx_c = -di_c / (FOUR_F * s.h_O2)
-    dV_c = -ga * (-z_a * s.order_a * dc_c / c_cl) - gc * (di_c / sc - z_c * dx_c / x_cl)
+    dV_c = -ga * (-z_a * order * dc_c / c_cl) - gc * (di_c / sc - z_c * (dx_c / x_cl - kb * dn_c))
     # d/dx_ch at fixed j
     dV_x = gc * z_c / x_cl
     # N_tot = k_ad (c_ch - c_cl): derivative in j at fixed c_ch

@@ -328,7 +328,7 @@ def solve(
         raise BenchInputError("degradation_h must be >= 0 operating hours")
     N = p.n_segments
     A_s = p.active_area_cm2 / N
-    s = segment_properties(T[:, None], FM[:, None], FA[:, None], p)
+    s = segment_properties(T[:, None], FM[:, None], FA[:, None], p, j[:, None])
     Q = (FM / 60.0)[:, None]  # cm3/s
     n_in = Q * C[:, None] * 1e-3  # mol/s
     n_air = air_molar_flow(FA)[:, None]

@@ -1,10 +1,12 @@
 """Physical parameter set of the virtual test bench, stored as data (PyBaMM style).
 
 Every parameter carries its unit in its name and, in the YAML file, a ``unit``, a
-``description`` and a ``citation`` (a literature source, or "calibrated" with the
-calibration that produced it). The calibrated set shipped with the package is
-``dmfcflow/bench/calibrated.yaml``; :func:`load_bench_parameters` reads it (or any file of
-the same shape).
+``description``, an ``origin`` (calibrated, literature, paper or model choice), a
+``source`` (the literature that gives its value or, for a calibrated one, its range) and
+a ``citation``. The calibrated set shipped with the package (``bench_v2``, the default) is
+``dmfcflow/bench/calibrated.yaml``; named sets live in ``dmfcflow/bench/parameter_sets/``
+(``bench_v1``: the first bench, calibrated to Table 2 only, without the v2 terms).
+:func:`load_bench_parameters` takes a name, a path or nothing (the default).
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ class BenchParameters:
     order_anode: float = 0.5
     E_anode_K: float = 4280.0
     c_ref_mol_L: float = 1.0
+    methanol_adsorption_L_mol: float = 0.0
     # cathode kinetics (oxygen reduction on Pt, carrying the crossover current)
     j0_cathode_ref_A_cm2: float = 1.0e-4
     alpha_cathode: float = 0.5
@@ -66,6 +69,13 @@ class BenchParameters:
     h_O2_mol_s_cm2: float = 2.0e-5
     F_A_ref_sccm: float = 110.0
     h_O2_flow_exponent: float = 0.5
+    # cathode water balance and flooding (0 = off: the v1 bench), cathode gas pressure
+    flooding_coefficient_cm2_s_mol: float = 0.0
+    water_permeation_mol_s_cm2: float = 0.0
+    flooding_exponent: float = 2.0
+    cathode_pressure_Pa: float = 101325.0
+    # site blocking of the cathode Pt by crossed-over methanol (0 = off: the v1 bench)
+    blocking_coefficient_cm2_s_mol: float = 0.0
     # ohmic: area-specific resistance (membrane + contacts)
     asr_ref_ohm_cm2: float = 1.13
     E_asr_K: float = 916.91
@@ -77,6 +87,7 @@ class BenchParameters:
     units: dict = field(default_factory=dict, compare=False, repr=False)
     descriptions: dict = field(default_factory=dict, compare=False, repr=False)
     citations: dict = field(default_factory=dict, compare=False, repr=False)
+    origins: dict = field(default_factory=dict, compare=False, repr=False)
     provenance: dict = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self):
@@ -96,7 +107,9 @@ class BenchParameters:
 
     def replace(self, **values) -> BenchParameters:
         """A copy with some values changed, e.g. ``p.replace(alpha_cathode=0.4)``."""
-        unknown = set(values) - set(physical_fields()) - {"name", "citation", "provenance"}
+        unknown = (
+            set(values) - set(physical_fields()) - {"name", "citation", "provenance", "origins"}
+        )
         if unknown:
             raise KeyError(f"unknown bench parameter(s) {sorted(unknown)}")
         return dataclasses.replace(self, **values)
@@ -106,7 +119,18 @@ class BenchParameters:
         return {f: getattr(self, f) for f in physical_fields()}
 
 
-_META = {"name", "citation", "units", "descriptions", "citations", "provenance"}
+_META = {"name", "citation", "units", "descriptions", "citations", "origins", "provenance"}
+
+#: Parameters a file may omit (added with the v2 bench); their values switch the terms
+#: off, so an older file is read as the bench it was written for.
+V1_DEFAULTS: dict[str, float] = {
+    "flooding_coefficient_cm2_s_mol": 0.0,
+    "water_permeation_mol_s_cm2": 0.0,
+    "flooding_exponent": 2.0,
+    "cathode_pressure_Pa": 101325.0,
+    "blocking_coefficient_cm2_s_mol": 0.0,
+    "methanol_adsorption_L_mol": 0.0,
+}
 
 
 def physical_fields() -> tuple[str, ...]:
@@ -119,7 +143,7 @@ def parameters_from_document(doc: dict, source: str = "<document>") -> BenchPara
     if not isinstance(doc, dict) or not isinstance(doc.get("parameters"), dict):
         raise BenchParameterError(f"{source}: a bench parameter file needs a 'parameters' mapping")
     known = set(physical_fields())
-    values, units, descriptions, citations = {}, {}, {}, {}
+    values, units, descriptions, citations, origins = {}, {}, {}, {}, {}
     for key, entry in doc["parameters"].items():
         if key not in known:
             raise BenchParameterError(
@@ -132,8 +156,12 @@ def parameters_from_document(doc: dict, source: str = "<document>") -> BenchPara
             units[key] = str(entry.get("unit", ""))
             descriptions[key] = str(entry.get("description", ""))
             citations[key] = str(entry.get("citation", ""))
+            if "origin" in entry:
+                origins[key] = str(entry["origin"])
         else:
             values[key] = entry
+    for key, value in V1_DEFAULTS.items():
+        values.setdefault(key, value)
     missing = known - set(values)
     if missing:
         raise BenchParameterError(f"{source}: missing bench parameter(s) {sorted(missing)}")
@@ -145,21 +173,52 @@ def parameters_from_document(doc: dict, source: str = "<document>") -> BenchPara
             units=units,
             descriptions=descriptions,
             citations=citations,
+            origins=origins,
             provenance=dict(doc.get("provenance", {}) or {}),
         )
     except (TypeError, ValueError) as err:
         raise BenchParameterError(f"{source}: {err}") from None
 
 
-def load_bench_parameters(path: str | Path | None = None) -> BenchParameters:
-    """The calibrated bench parameter set shipped in the package, or one from ``path``."""
-    if path is None:
-        text = (resources.files("dmfcflow") / "bench" / "calibrated.yaml").read_text()
-        return parameters_from_document(yaml.safe_load(text), "dmfcflow/bench/calibrated.yaml")
-    path = Path(path)
+#: Folder of the named parameter sets shipped with the package.
+PARAMETER_SETS_DIR = "parameter_sets"
+#: Name of the default (calibrated) set; its file is ``dmfcflow/bench/calibrated.yaml``.
+DEFAULT_SET = "bench_v2"
+
+
+def available_parameter_sets() -> tuple[str, ...]:
+    """Names accepted by :func:`load_bench_parameters` (the default set first)."""
+    folder = resources.files("dmfcflow") / "bench" / PARAMETER_SETS_DIR
+    names = sorted(f.name[:-5] for f in folder.iterdir() if f.name.endswith(".yaml"))
+    return (DEFAULT_SET, *(n for n in names if n != DEFAULT_SET))
+
+
+def bench_parameter_file(name_or_path: str | Path | None = None) -> Path:
+    """The YAML file of a parameter set: a shipped name (``bench_v1``, ``bench_v2``), a
+    path, or None/"" for the default calibrated set (``dmfcflow/bench/calibrated.yaml``)."""
+    base = Path(str(resources.files("dmfcflow") / "bench"))
+    if name_or_path is None or str(name_or_path) in ("", DEFAULT_SET, "calibrated"):
+        return base / "calibrated.yaml"
+    text = str(name_or_path)
+    if "/" not in text and not text.endswith((".yaml", ".yml")):
+        path = base / PARAMETER_SETS_DIR / f"{text}.yaml"
+        if not path.is_file():
+            raise FileNotFoundError(
+                f"unknown bench parameter set {text!r}; shipped sets: "
+                f"{list(available_parameter_sets())} (or give a YAML path)"
+            )
+        return path
+    path = Path(text)
     if not path.is_file():
         raise FileNotFoundError(f"bench parameter file {path} does not exist")
-    return parameters_from_document(yaml.safe_load(path.read_text()), str(path))
+    return path
+
+
+def load_bench_parameters(path: str | Path | None = None) -> BenchParameters:
+    """A bench parameter set: the calibrated default (None or ""), a shipped set by name
+    (``bench_v1`` = the first bench, calibrated to Table 2 only) or a YAML file path."""
+    file = bench_parameter_file(path)
+    return parameters_from_document(yaml.safe_load(file.read_text()), str(file))
 
 
 _SCOTT = (
@@ -173,9 +232,19 @@ _GARCIA = (
 _PAPER = (
     "Yang et al., Adaptive operation strategy for voltage stability enhancement in active DMFCs"
 )
+_BAKER = (
+    "D. R. Baker, D. A. Caulk, K. C. Neyerlin, M. W. Murphy, J. Electrochem. Soc. 156 "
+    "(2009) B991 (O2 transport resistance of PEMFC cathodes 0.3-3 s/cm, h = c_gas/R); "
+    "thicker, wetter DMFC cathodes up to ~12 s/cm (air limiting currents >= 0.25 A/cm2, "
+    "F. Liu, C. Y. Wang, J. Electrochem. Soc. 154 (2007) B514): 3e-6..1.3e-4 mol/(s cm2)"
+)
+_LIU_WANG = (
+    "F. Liu, C. Y. Wang, J. Electrochem. Soc. 154 (2007) B514 (DMFC cathode mixed potential)"
+)
 CALIBRATED = "calibrated (dmfcflow.bench.calibration, see provenance)"
 
-#: name -> (unit, description, citation) of every physical parameter.
+#: name -> (unit, description, source): the literature (or the paper, or the model) that
+#: gives the value of a fixed parameter and the range of a calibrated one.
 PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     "active_area_cm2": ("cm2", "active area, 30.94 x 30.65 mm2", _PAPER + ", Sec. 2.1"),
     "channel_length_cm": ("cm", "serpentine channel length (12 U-turns)", _PAPER + ", Sec. 2.1"),
@@ -189,7 +258,8 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     "k_channel_ref_cm_s": (
         "cm/s",
         "anode channel-side mass-transfer coefficient at F_M_ref, 323.15 K",
-        CALIBRATED,
+        "Leveque estimate for the 1 mm serpentine channel, 1e-4..1e-2 cm/s "
+        "(Scott et al. 1999 use 1e-3 cm/s)",
     ),
     "F_M_ref_ccm": ("cm3/min", "reference feed flow of the channel mass transfer", "model choice"),
     "channel_flow_exponent": (
@@ -200,7 +270,9 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     "k_diffusion_layer_ref_cm_s": (
         "cm/s",
         "anode diffusion-layer mass-transfer coefficient D_eff/delta at 323.15 K",
-        CALIBRATED,
+        "D_eff/delta of a 0.02-0.04 cm carbon-paper backing with liquid, 1e-4..5e-3 cm/s ("
+        + _SCOTT
+        + ")",
     ),
     "E_diffusion_K": ("K", "activation temperature of methanol diffusion in water", _SCOTT),
     "membrane_thickness_cm": (
@@ -211,7 +283,7 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     "D_membrane_ref_cm2_s": (
         "cm2/s",
         "methanol diffusivity in the membrane at 323.15 K",
-        CALIBRATED,
+        _SCOTT + ": 4.9e-6 exp(2436 (1/333 - 1/T)) cm2/s",
     ),
     "E_membrane_K": ("K", "activation temperature of methanol diffusion in the membrane", _SCOTT),
     "drag_water_ref": (
@@ -228,27 +300,79 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     "j0_anode_ref_A_cm2": (
         "A/cm2",
         "anode exchange current density at c_ref, 323.15 K (geometric)",
-        CALIBRATED,
+        "Pt-Ru methanol oxidation, geometric 1e-6..1e-1 A/cm2 (" + _GARCIA + ")",
     ),
-    "alpha_anode": ("1", "anode transfer coefficient", CALIBRATED),
-    "order_anode": ("1", "reaction order of methanol oxidation", CALIBRATED),
+    "alpha_anode": ("1", "anode transfer coefficient", "0.25..1 (" + _GARCIA + ")"),
+    "order_anode": (
+        "1",
+        "reaction order of methanol oxidation",
+        "0..1 (Langmuir-Hinshelwood kinetics); 0.5 in K. Scott et al. 1999",
+    ),
     "E_anode_K": ("K", "activation temperature of methanol oxidation (35.57 kJ/mol)", _GARCIA),
     "c_ref_mol_L": ("mol/L", "reference methanol concentration of the kinetics", "model choice"),
+    "methanol_adsorption_L_mol": (
+        "L/mol",
+        "Langmuir adsorption constant of methanol on Pt-Ru: j0_a ~ (Kc/(1 + Kc))^order "
+        "(0 = power law)",
+        "0.1-10 L/mol; J. P. Meyers, J. Newman, J. Electrochem. Soc. 149 (2002) A718; " + _GARCIA,
+    ),
     "j0_cathode_ref_A_cm2": (
         "A/cm2",
         "cathode exchange current density at 323.15 K in air (geometric)",
-        CALIBRATED,
+        "Pt/C oxygen reduction, geometric 1e-8..1e-3 A/cm2 (K. C. Neyerlin et al., "
+        "J. Electrochem. Soc. 153 (2006) A1955)",
     ),
-    "alpha_cathode": ("1", "effective cathode transfer coefficient (mixed potential)", CALIBRATED),
-    "E_cathode_K": ("K", "activation temperature of oxygen reduction", CALIBRATED),
+    "alpha_cathode": (
+        "1",
+        "effective cathode transfer coefficient (mixed potential)",
+        "0.25..1 (60-240 mV/decade at 323 K; " + _LIU_WANG + ")",
+    ),
+    "E_cathode_K": (
+        "K",
+        "activation temperature of oxygen reduction",
+        "67 kJ/mol = 8060 K (Neyerlin et al. 2006); 3000-9000 K in DMFC models",
+    ),
     "x_O2_air": ("1", "oxygen mole fraction of dry air", "ISO 2533 standard atmosphere"),
     "h_O2_mol_s_cm2": (
         "mol/(s cm2)",
-        "cathode O2 mass-transfer coefficient at F_A_ref (per mole fraction)",
-        CALIBRATED,
+        "cathode O2 transport coefficient of the dry diffusion and catalyst layers at "
+        "F_A_ref (per mole fraction)",
+        _BAKER,
     ),
     "F_A_ref_sccm": ("sccm", "reference air flow of the cathode mass transfer", "model choice"),
-    "h_O2_flow_exponent": ("1", "h_O2 ~ F_A^exponent (convection and water removal)", CALIBRATED),
+    "h_O2_flow_exponent": (
+        "1",
+        "h_O2 ~ F_A^exponent of the dry transport (0: the flow acts through the water "
+        "balance instead)",
+        "model choice (v2); calibrated in v1",
+    ),
+    "flooding_coefficient_cm2_s_mol": (
+        "s cm2/mol",
+        "liquid saturation of the cathode diffusion layer s = kN/(1 + kN), N the liquid "
+        "water flux the air cannot evaporate (0 = no flooding)",
+        _LIU_WANG + "; U. Pasaogullari, C. Y. Wang, J. Electrochem. Soc. 151 (2004) A399",
+    ),
+    "water_permeation_mol_s_cm2": (
+        "mol/(s cm2)",
+        "water permeating the membrane from the liquid-fed anode at 323.15 K (diffusion "
+        "and hydraulic permeation; Arrhenius with E_membrane_K)",
+        "1e-8..3e-6 mol/(s cm2) for Nafion 117 with liquid feed (X. Ren, W. Henderson, "
+        "S. Gottesfeld, J. Electrochem. Soc. 144 (1997) L267; " + _LIU_WANG + ")",
+    ),
+    "flooding_exponent": (
+        "1",
+        "O2 transport of a flooded layer h = h_dry (1 - s)^n",
+        "J. H. Nam, M. Kaviany, Int. J. Heat Mass Transfer 46 (2003) 4595 (n = 2)",
+    ),
+    "cathode_pressure_Pa": ("Pa", "cathode gas pressure (air at ambient outlet)", "1 atm"),
+    "blocking_coefficient_cm2_s_mol": (
+        "s cm2/mol",
+        "cathode Pt sites blocked by crossover intermediates: j0_c/(1 + k N_cross) "
+        "(0 = no blocking)",
+        _LIU_WANG + "; X. H. Yan, T. S. Zhao et al., Int. J. Hydrogen Energy 40 (2015) 16540 "
+        "(mixed potential and Pt poisoning); M. Zago et al., J. Power Sources 325 "
+        "(2016) 714 (cathode overpotential 0.25-0.43 V at OCV)",
+    ),
     "asr_ref_ohm_cm2": (
         "ohm cm2",
         "area-specific resistance at 323.15 K",
@@ -266,9 +390,32 @@ PARAMETER_INFO: dict[str, tuple[str, str, str]] = {
     ),
 }
 
+#: Origin of a parameter that is not calibrated: "paper" (taken from the paper's
+#: statements or sub-models), "literature" or "model choice".
+FIXED_ORIGIN: dict[str, str] = {
+    "active_area_cm2": "paper",
+    "channel_length_cm": "paper",
+    "E_rev_298_V": "paper",
+    "asr_ref_ohm_cm2": "paper",
+    "E_asr_K": "paper",
+    "n_segments": "model choice",
+    "F_M_ref_ccm": "model choice",
+    "F_A_ref_sccm": "model choice",
+    "c_ref_mol_L": "model choice",
+    "h_O2_flow_exponent": "model choice",
+    "degradation_rate_V_h": "model choice",
+}
+
+
+def parameter_origin(name: str, calibrated: tuple[str, ...] | list[str] = ()) -> str:
+    """``calibrated``, ``paper``, ``literature`` or ``model choice``."""
+    if name in calibrated:
+        return "calibrated"
+    return FIXED_ORIGIN.get(name, "literature")
+
 
 def parameters_document(p: BenchParameters, calibration: dict | None = None) -> dict:
-    """The YAML document of a parameter set (values, units, descriptions, citations)."""
+    """The YAML document of a parameter set (values, units, descriptions, origins, sources)."""
     doc = {
         "name": p.name,
         "citation": p.citation
@@ -276,14 +423,18 @@ def parameters_document(p: BenchParameters, calibration: dict | None = None) -> 
         "parameters": {},
         "provenance": dict(p.provenance),
     }
+    free = list(p.provenance.get("free_parameters", []))
     for f in physical_fields():
-        unit, description, citation = PARAMETER_INFO[f]
+        unit, description, source = PARAMETER_INFO[f]
         value = getattr(p, f)
+        origin = parameter_origin(f, free)
         doc["parameters"][f] = {
             "value": int(value) if f == "n_segments" else float(value),
             "unit": unit,
             "description": description,
-            "citation": citation,
+            "origin": origin,
+            "citation": CALIBRATED if origin == "calibrated" else source,
+            "source": source,
         }
     if calibration is not None:
         doc["provenance"]["calibration"] = calibration
