@@ -1,6 +1,7 @@
 """Speed of the virtual test bench.
 
 Usage: python benchmarks/bench_bench.py [--repeats 20] [--config config/config.yaml]
+       [--parameters bench_v2]   (a shipped set's name, e.g. bench_v1, or a YAML path)
 
 Times (wall clock, best and median of the repeats) one polarization curve of 41 points
 (targets: <= 20 ms), one steady state (``simulate``), a step experiment of 901 samples,
@@ -38,9 +39,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=20)
     parser.add_argument("--config", default="config/config.yaml")
+    parser.add_argument("--parameters", default="", help="bench parameter set (name or path)")
     args = parser.parse_args()
     settings = CampaignSettings.from_config(yaml.safe_load(open(args.config))["bench"])
-    p = load_bench_parameters()
+    p = load_bench_parameters(args.parameters or None)
     j = np.linspace(0.0, 0.1, 41)
     before = {"T_K": 323.0, "C_M_mol_L": 1.0, "F_M_ccm": 3.5, "F_A_sccm": 93.6}
     after = {**before, "F_M_ccm": 5.5, "F_A_sccm": 140.8}
@@ -51,6 +53,7 @@ def main() -> None:
             write_campaign(generate_tables(settings, p), tmp)
 
     out = {
+        "parameter_set": p.name,
         "polarization_curve_41_points": _time(
             lambda: polarization_curve(323.0, 1.0, 4.5, 108.7, j, p), args.repeats
         ),

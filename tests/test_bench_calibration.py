@@ -128,3 +128,16 @@ def test_paper_comparison_table_and_figure():
     assert len(fig.axes) == 2 and len(t2) == 16
     summary = evaluation_summary(V1)
     assert len(summary["points"]) == 6 and len(summary["sections"]) == 10
+
+
+def test_unconvergent_parameter_set_is_a_wall_not_a_crash(monkeypatch):
+    from dmfcflow.bench import calibration
+
+    n = len(residuals(P))
+
+    def fail(_p):
+        raise calibration.BenchConvergenceError("no convergence")
+
+    monkeypatch.setattr(calibration, "evaluate", fail)
+    wall = calibration.residuals(P)
+    assert wall.shape == (n,) and np.all(wall == 100.0)

@@ -194,7 +194,8 @@ def test_bad_campaign_settings_name_the_key(section, key):
 def test_polarization_values_are_measurement_like(tables):
     pol = tables["polarization"]
     ocv = pol[pol.j_A_cm2 == 0.0]
-    assert ocv["V_V"].between(0.45, 0.85).all()
+    # paper OCV sub-model: 0.47-0.69 V; the bench is up to 80 mV lower at 2 M, 343 K
+    assert ocv["V_V"].between(0.38, 0.85).all()
     assert (pol["co2_ppm"] >= 0).all() and pol["co2_ppm"].max() < 1e5
     # CO2 falls along each curve with the crossover, beyond noise
     for _, g in pol.groupby("run_id"):

@@ -53,7 +53,7 @@ rule bench_paper_comparison:
 rule bench_campaign:
     input:
         # the bench parameter YAML (configured name or path, or the shipped calibrated set)
-        BENCH_PARAMETERS,
+        parameters=BENCH_PARAMETERS,
     output:
         [f"{BENCH_RAW}/{name}" for name in BENCH_FILES],
     log:
@@ -62,7 +62,6 @@ rule bench_campaign:
         "../envs/dmfcflow.yaml"
     params:
         settings={k: v for k, v in config["bench"].items() if k != "parameters"},
-        parameters=BENCH_PARAMETERS,
     script:
         "../scripts/bench_campaign.py"
 

@@ -10,7 +10,7 @@ from dmfcflow.workflow_support import DmfcflowError, run
 def main(snakemake):
     try:
         settings = CampaignSettings.from_config(dict(snakemake.params.settings))
-        params = load_bench_parameters(snakemake.params.parameters or None)
+        params = load_bench_parameters(snakemake.input.parameters)
     except (ValueError, BenchParameterError, FileNotFoundError) as err:
         raise DmfcflowError(f"config bench: {err}") from None
     tables = generate_tables(settings, params)

@@ -32,7 +32,7 @@ from scipy.optimize import least_squares
 from dmfcflow import __version__
 from dmfcflow.bench.campaign_tables import DESIGN_RUNS, REFERENCE_RUNS
 from dmfcflow.bench.cell import area_specific_resistance
-from dmfcflow.bench.channel import V_REVERSAL_V, solve
+from dmfcflow.bench.channel import V_REVERSAL_V, BenchConvergenceError, solve
 from dmfcflow.bench.parameters import T_REF_K, BenchParameters, load_bench_parameters
 from dmfcflow.model.parameters import published_parameters
 from dmfcflow.model.semi_empirical import area_specific_resistance as paper_asr
@@ -328,8 +328,18 @@ def weighted_residuals(ev: Evaluation) -> np.ndarray:
 
 
 def residuals(p: BenchParameters) -> np.ndarray:
-    """Weighted residual vector of ``p`` (dimensionless)."""
-    return weighted_residuals(evaluate(p))
+    """Weighted residual vector of ``p`` (dimensionless).
+
+    A parameter set whose along-channel solve does not converge (far outside the
+    physical range, e.g. while profiling) gets a uniformly large residual: a wall.
+    """
+    try:
+        return weighted_residuals(evaluate(p))
+    except BenchConvergenceError:
+        _, blocks = _requests()
+        n = sum(b.stop - b.start for name, b in blocks.items() if name != "effects")
+        n += 5 * len(EFFECT_J_A_CM2) + 1  # five effect shortfalls per current, the air one
+        return np.full(n, 100.0)
 
 
 def pack(p: BenchParameters, names) -> np.ndarray:

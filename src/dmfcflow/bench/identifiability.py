@@ -104,16 +104,19 @@ def profile_intervals(
 ) -> list[dict]:
     """Profile interval of every calibrated parameter (natural units), bounded budget.
 
-    Per side the step starts at twice the linearised standard error and doubles while
-    the re-optimised cost stays within ``delta_cost``; the edge is the midpoint of the
+    Per side the step starts at twice the linearised standard error (clipped to 1-25 %
+    of the bound range) and doubles while the re-optimised cost stays within
+    ``delta_cost``; the edge is the midpoint of the
     last inside and the first outside trial (or the bound, flagged ``reaches_bound``).
     """
     theta0 = pack(result.params, result.names)
     cost0 = 0.5 * float(np.sum(residuals(result.params) ** 2))
     sd = jacobian_correlation(result)["standard_error_scaled"]
+    lo, hi = scaled_bounds(result.names)
     out = []
     for k, name in enumerate(result.names):
-        step0 = float(np.clip(2.0 * sd[k], 0.02, 1.0) * (1.0 if FREE_PARAMETERS[name][2] else 0.1))
+        width = hi[k] - lo[k]
+        step0 = float(np.clip(2.0 * sd[k], 0.01 * width, 0.25 * width))
         edges = [
             _profile_side(k, s, theta0, cost0, step0, result, delta_cost, max_points, inner_nfev)
             for s in (-1, 1)
