@@ -935,3 +935,262 @@ provenance:
     cost: 21.869047760743594
     n_evaluations: 22
     status: '`xtol` termination condition is satisfied.'
+    identifiability:
+      jacobian:
+        names:
+        - k_channel_ref_cm_s
+        - j0_anode_ref_A_cm2
+        - alpha_anode
+        - methanol_adsorption_L_mol
+        - j0_cathode_ref_A_cm2
+        - alpha_cathode
+        - E_cathode_K
+        - h_O2_mol_s_cm2
+        - flooding_coefficient_cm2_s_mol
+        - water_permeation_mol_s_cm2
+        - blocking_coefficient_cm2_s_mol
+        scaled_coordinates:
+        - ln
+        - ln
+        - linear
+        - ln
+        - ln
+        - linear
+        - linear
+        - ln
+        - ln
+        - ln
+        - ln
+        standard_error_scaled:
+        - 0.363208010349321
+        - 0.8242449080825865
+        - 0.14003948159063548
+        - 1.5378804258495875
+        - 7.293077121704518
+        - 0.5193010229274064
+        - 5530.071609695407
+        - 2.9071668354309455
+        - 2.7761029423364953
+        - 4.254364619162967
+        - 9.475499180214733
+        correlation:
+        - - 1.0
+          - 0.463172
+          - -0.541546
+          - 0.034416
+          - -0.412933
+          - 0.382672
+          - 0.418821
+          - -0.272577
+          - 0.121492
+          - -0.610258
+          - 0.294951
+        - - 0.463172
+          - 1.0
+          - -0.919273
+          - -0.545764
+          - -0.884751
+          - 0.907263
+          - 0.889085
+          - 0.340025
+          - 0.80054
+          - -0.502824
+          - 0.925755
+        - - -0.541546
+          - -0.919273
+          - 1.0
+          - 0.325675
+          - 0.969104
+          - -0.970862
+          - -0.927721
+          - -0.203139
+          - -0.770748
+          - 0.675945
+          - -0.928577
+        - - 0.034416
+          - -0.545764
+          - 0.325675
+          - 1.0
+          - 0.307393
+          - -0.427313
+          - -0.547678
+          - -0.337473
+          - -0.465456
+          - 0.062021
+          - -0.604018
+        - - -0.412933
+          - -0.884751
+          - 0.969104
+          - 0.307393
+          - 1.0
+          - -0.989364
+          - -0.93773
+          - -0.200966
+          - -0.76882
+          - 0.658471
+          - -0.930475
+        - - 0.382672
+          - 0.907263
+          - -0.970862
+          - -0.427313
+          - -0.989364
+          - 1.0
+          - 0.964447
+          - 0.246672
+          - 0.802783
+          - -0.632653
+          - 0.972176
+        - - 0.418821
+          - 0.889085
+          - -0.927721
+          - -0.547678
+          - -0.93773
+          - 0.964447
+          - 1.0
+          - 0.119212
+          - 0.70763
+          - -0.705437
+          - 0.953747
+        - - -0.272577
+          - 0.340025
+          - -0.203139
+          - -0.337473
+          - -0.200966
+          - 0.246672
+          - 0.119212
+          - 1.0
+          - 0.758456
+          - 0.524213
+          - 0.367829
+        - - 0.121492
+          - 0.80054
+          - -0.770748
+          - -0.465456
+          - -0.76882
+          - 0.802783
+          - 0.70763
+          - 0.758456
+          - 1.0
+          - -0.1489
+          - 0.855771
+        - - -0.610258
+          - -0.502824
+          - 0.675945
+          - 0.062021
+          - 0.658471
+          - -0.632653
+          - -0.705437
+          - 0.524213
+          - -0.1489
+          - 1.0
+          - -0.518846
+        - - 0.294951
+          - 0.925755
+          - -0.928577
+          - -0.604018
+          - -0.930475
+          - 0.972176
+          - 0.953747
+          - 0.367829
+          - 0.855771
+          - -0.518846
+          - 1.0
+        singular_values:
+        - 486.18198465679734
+        - 105.51827266203226
+        - 29.439113192261594
+        - 5.755117105595235
+        - 3.13519128884779
+        - 2.4431101872012286
+        - 0.9154378533360031
+        - 0.7401429132998016
+        - 0.3509068408355604
+        - 0.1950277590780172
+        - 0.00018082906206516467
+        condition_number: 2688627.4756078413
+        strongest_correlations:
+        - a: j0_cathode_ref_A_cm2
+          b: alpha_cathode
+          correlation: -0.9894
+        - a: alpha_cathode
+          b: blocking_coefficient_cm2_s_mol
+          correlation: 0.9722
+        - a: alpha_anode
+          b: alpha_cathode
+          correlation: -0.9709
+        - a: alpha_anode
+          b: j0_cathode_ref_A_cm2
+          correlation: 0.9691
+        - a: alpha_cathode
+          b: E_cathode_K
+          correlation: 0.9644
+        - a: E_cathode_K
+          b: blocking_coefficient_cm2_s_mol
+          correlation: 0.9537
+      profile_intervals:
+      - name: k_channel_ref_cm_s
+        value: 0.0015157073200358804
+        lower: 0.0010540861653349208
+        upper: 0.004506434385625234
+        lower_reaches_bound: false
+        upper_reaches_bound: false
+      - name: j0_anode_ref_A_cm2
+        value: 0.007866217079281587
+        lower: 0.003449855557270273
+        upper: 0.017936220839153718
+        lower_reaches_bound: false
+        upper_reaches_bound: false
+      - name: alpha_anode
+        value: 0.24905521176568984
+        lower: 0.2
+        upper: 0.3490552117656899
+        lower_reaches_bound: true
+        upper_reaches_bound: false
+      - name: methanol_adsorption_L_mol
+        value: 1.578559007598505
+        lower: 0.2807118980743897
+        upper: 2.807118980743897
+        lower_reaches_bound: false
+        upper_reaches_bound: false
+      - name: j0_cathode_ref_A_cm2
+        value: 1.380542977971938e-05
+        lower: 1.840983649148156e-07
+        upper: 5.821701466436481e-05
+        lower_reaches_bound: false
+        upper_reaches_bound: false
+      - name: alpha_cathode
+        value: 0.41698404016872087
+        lower: 0.2813095075316352
+        upper: 0.5107340401687208
+        lower_reaches_bound: false
+        upper_reaches_bound: false
+      - name: E_cathode_K
+        value: 4857.811481969077
+        lower: 3000.0
+        upper: 7107.811481969077
+        lower_reaches_bound: true
+        upper_reaches_bound: false
+      - name: h_O2_mol_s_cm2
+        value: 1.560286374785868e-05
+        lower: 5.096586592548768e-06
+        upper: 0.0001299999999999999
+        lower_reaches_bound: false
+        upper_reaches_bound: true
+      - name: flooding_coefficient_cm2_s_mol
+        value: 451754.53256608365
+        lower: 176030.71155419233
+        upper: 1428573.2662135358
+        lower_reaches_bound: false
+        upper_reaches_bound: false
+      - name: water_permeation_mol_s_cm2
+        value: 8.722981860246221e-07
+        lower: 9.999999999999982e-09
+        upper: 2.777107791303616e-06
+        lower_reaches_bound: true
+        upper_reaches_bound: false
+      - name: blocking_coefficient_cm2_s_mol
+        value: 8445312.031890243
+        lower: 495406.585223202
+        upper: 26706421.571597803
+        lower_reaches_bound: false
+        upper_reaches_bound: false
