@@ -5,6 +5,7 @@ import shlex
 from importlib.resources import files
 from pathlib import Path
 
+from dmfcflow.bench.parameters import bench_parameter_file
 from dmfcflow.config import check_config
 
 check_config(config, files=workflow.configfiles)
@@ -88,11 +89,10 @@ SCENARIO_REPORT = "results/reports/scenario_{scenario}.html"
 CAMPAIGN_REPORT_NOTEBOOK = "results/reports/campaign.ipynb"
 CAMPAIGN_REPORT = "results/reports/campaign.html"
 
-# The virtual bench's parameter file: the configured one, or the calibrated set shipped in
-# the package. Rules that run the bench take it as an input, so a recalibration reruns them.
-BENCH_PARAMETERS = local(
-    config["bench"].get("parameters") or str(files("dmfcflow") / "bench" / "calibrated.yaml")
-)
+# The virtual bench's parameter file: the configured one (a shipped set's name or a path),
+# or the calibrated set shipped in the package. Rules that run the bench take it as an
+# input, so a recalibration reruns them (local: a module prefix does not move it).
+BENCH_PARAMETERS = local(str(bench_parameter_file(config["bench"].get("parameters"))))
 
 # Files that ship with the workflow (notebooks, schemas), resolved from this file's own
 # location, so that the workflow also runs as another workflow's `module`.

@@ -100,7 +100,8 @@ class ModelParameters:
 @dataclass(frozen=True)
 class ParameterDocument:
     """The content of a parameter file (model or bench): ``parameters`` mapping each
-    name to ``{value, unit, description, citation[, printed]}`` or to a bare value."""
+    name to ``{value, unit, description, citation[, printed][, origin]}`` or to a bare
+    value (``origin``: calibrated, literature or paper, for the bench's parameters)."""
 
     name: str
     citation: str
@@ -110,6 +111,7 @@ class ParameterDocument:
     citations: dict
     printed: dict
     provenance: dict
+    origins: dict
 
 
 def read_parameter_document(
@@ -124,7 +126,7 @@ def read_parameter_document(
     """
     if not isinstance(doc, dict) or not isinstance(doc.get("parameters"), dict):
         raise error(f"{source}: a {kind} needs a 'parameters' mapping")
-    values, units, descriptions, citations, printed = {}, {}, {}, {}, {}
+    values, units, descriptions, citations, printed, origins = {}, {}, {}, {}, {}, {}
     for key, entry in doc["parameters"].items():
         if key not in known:
             raise error(f"{source}: unknown parameter {key!r}; expected one of {sorted(known)}")
@@ -139,6 +141,8 @@ def read_parameter_document(
         citations[key] = str(entry.get("citation", ""))
         if "printed" in entry:
             printed[key] = str(entry["printed"])
+        if "origin" in entry:
+            origins[key] = str(entry["origin"])
         expected = QUANTITIES.get(key)
         if units[key] and expected is not None and units[key] != expected.unit:
             raise error(
@@ -154,6 +158,7 @@ def read_parameter_document(
         citations,
         printed,
         dict(doc.get("provenance", {}) or {}),
+        origins,
     )
 
 
