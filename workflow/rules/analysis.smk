@@ -13,7 +13,7 @@ rule analysis_efficiency:
         figure=report(
             "results/analysis/{scenario}/efficiency.png",
             caption="../report/analysis_efficiency.rst",
-            category="8 Efficiency",
+            category="08 Efficiency",
             subcategory="{scenario}",
         ),
     log:
@@ -39,7 +39,7 @@ rule analysis_efficiency_validation:
         figure=report(
             "results/analysis/efficiency_validation.png",
             caption="../report/analysis_efficiency_validation.rst",
-            category="8 Efficiency",
+            category="08 Efficiency",
             subcategory="validation runs",
         ),
     log:
@@ -72,13 +72,13 @@ rule analysis_mechanism:
         figure=report(
             "results/analysis/{scenario}/mechanism.png",
             caption="../report/analysis_mechanism.rst",
-            category="9 Mechanism",
+            category="09 Mechanism",
             subcategory="{scenario}",
         ),
         profiles_figure=report(
             "results/analysis/{scenario}/profiles.png",
             caption="../report/analysis_profiles.rst",
-            category="9 Mechanism",
+            category="09 Mechanism",
             subcategory="{scenario}",
         ),
     log:

@@ -9,7 +9,7 @@ rule audit_printed_coefficients:
         figure=report(
             "results/audit/audit.png",
             caption="../report/audit.rst",
-            category="1 Audit",
+            category="01 Audit",
         ),
     log:
         "logs/audit/audit_printed_coefficients.log",

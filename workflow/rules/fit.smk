@@ -16,17 +16,17 @@ rule fit_model:
         parity=report(
             "results/fit/parity.png",
             caption="../report/fit_parity.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
         runs=report(
             "results/fit/runs.png",
             caption="../report/fit_runs.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
         validation=report(
             "results/fit/validation.png",
             caption="../report/fit_validation.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
     log:
         "logs/fit/fit_model.log",
@@ -84,7 +84,7 @@ rule fit_crossover:
         figure=report(
             "results/fit/crossover.png",
             caption="../report/fit_crossover.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
     log:
         "logs/fit/fit_crossover.log",

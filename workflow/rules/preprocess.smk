@@ -17,7 +17,7 @@ rule preprocess_degradation:
         figure=report(
             "results/preprocess/degradation.png",
             caption="../report/degradation.rst",
-            category="3 Degradation",
+            category="03 Degradation",
         ),
     log:
         "logs/preprocess/preprocess_degradation.log",

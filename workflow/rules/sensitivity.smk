@@ -17,7 +17,7 @@ rule sensitivity_main_effects:
         figure=report(
             "results/sensitivity/main_effects.png",
             caption="../report/sensitivity_main_effects.rst",
-            category="5 Sensitivity",
+            category="05 Sensitivity",
         ),
     log:
         "logs/sensitivity/sensitivity_main_effects.log",
@@ -43,7 +43,7 @@ rule sensitivity_model:
         figure=report(
             "results/sensitivity/model_sweeps.png",
             caption="../report/sensitivity_model_sweeps.rst",
-            category="5 Sensitivity",
+            category="05 Sensitivity",
         ),
     log:
         "logs/sensitivity/sensitivity_model.log",

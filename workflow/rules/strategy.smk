@@ -77,13 +77,13 @@ rule strategy_curves:
         figure=report(
             f"{STRATEGY_DIR}/strategies.png",
             caption="../report/strategy_curves.rst",
-            category="6 Strategies",
+            category="06 Strategies",
             subcategory="{scenario}",
         ),
         convergence=report(
             f"{STRATEGY_DIR}/convergence.png",
             caption="../report/strategy_convergence.rst",
-            category="6 Strategies",
+            category="06 Strategies",
             subcategory="{scenario}",
         ),
     log:
@@ -142,7 +142,7 @@ rule strategy_summary:
         figure=report(
             "results/strategy/scenarios.png",
             caption="../report/strategy_scenarios.rst",
-            category="6 Strategies",
+            category="06 Strategies",
         ),
     log:
         "logs/strategy/summary.log",
