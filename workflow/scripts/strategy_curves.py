@@ -3,7 +3,7 @@
 from dmfcflow.report.plotting import savefig
 from dmfcflow.strategy import Strategy, model_voltage_fn
 from dmfcflow.strategy.curves import strategy_curves
-from dmfcflow.strategy.figures import convergence_figure, strategies_figure
+from dmfcflow.strategy.figures import convergence_figure, power_figure, strategies_figure
 from dmfcflow.strategy.io import check_cases, load_coefficients, scenario_and_bounds
 from dmfcflow.workflow_support import run, write_csv
 
@@ -18,6 +18,7 @@ def main(snakemake):
     write_csv(curves, snakemake.output.curves)
     savefig(strategies_figure(curves, scenario), snakemake.output.figure)
     savefig(convergence_figure(strategies), snakemake.output.convergence)
+    savefig(power_figure(curves, scenario), snakemake.output.power)
 
 
 run(snakemake, main)

@@ -197,6 +197,19 @@ _VARIABLES: tuple[Quantity, ...] = (
         "mol L$^{-1}$",
     ),
     Quantity("eta", r"\eta", "1", "energy conversion efficiency (paper eq. 3), a fraction"),
+    Quantity(
+        "P_W_cm2",
+        "P",
+        "W/cm2",
+        "power density P = V j (per active area)",
+        "W cm$^{-2}$",
+    ),
+    Quantity(
+        "deviation_pct",
+        r"\Delta V / V_{set}",
+        "%",
+        "deviation of the cell voltage from the set voltage, relative",
+    ),
 )
 
 #: Operating-point columns, in the order of paper eq. 1 (T, C_M, F_M, F_A).
@@ -263,9 +276,17 @@ def unit(name: str) -> str:
     return quantity(name).unit
 
 
-def label(name: str) -> str:
-    """Mathtext plot label of ``name``, e.g. ``label("j_A_cm2") == "$j$ (A cm$^{-2}$)"``."""
-    return quantity(name).label
+def label(name: str, prefix: str = "", unit_tex: str | None = None) -> str:
+    """Mathtext plot label of ``name``, e.g. ``label("j_A_cm2") == "$j$ (A cm$^{-2}$)"``.
+
+    ``prefix`` scales the unit (``label("N_cross_mol_s_cm2", "n")`` is in nmol s⁻¹ cm⁻²);
+    ``unit_tex`` replaces it (``label("eta", unit_tex="%")`` for a fraction in %).
+    """
+    q = quantity(name)
+    if not prefix and unit_tex is None:
+        return q.label
+    tex = unit_tex if unit_tex is not None else prefix + (q.unit_tex or q.unit)
+    return f"${q.symbol}$ ({tex})"
 
 
 def physical_limits() -> dict[str, Limit]:

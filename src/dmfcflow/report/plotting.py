@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -33,6 +34,84 @@ _METADATA = {
     ".pdf": {"Creator": None, "Producer": None, "CreationDate": None},
     ".svg": {"Creator": None, "Date": None},
 }
+
+
+#: Where the model's outputs are valid: V >= 0 V (a cell voltage below zero is outside
+#: eq. 1's range) and 0 <= eta <= 1 (an efficiency is a fraction, paper eq. 3).
+VALID_RANGE: dict[str, tuple[float | None, float | None]] = {
+    "V_V": (0.0, None),
+    "P_W_cm2": (0.0, None),
+    "eta": (0.0, 1.0),
+}
+INVALID_COLOR = "0.55"
+INVALID_NOTE = "outside the model's validity"
+
+
+def valid_only(values, name: str, scale: float = 1.0) -> np.ndarray:
+    """``values`` (in the unit of ``name`` times ``scale``) with NaN where the model is
+    outside :data:`VALID_RANGE`, so that a line is never drawn there."""
+    low, high = VALID_RANGE[name]
+    v = np.asarray(values, dtype=float).copy()
+    bad = np.zeros(v.shape, bool)
+    if low is not None:
+        bad |= v < low * scale
+    if high is not None:
+        bad |= v > high * scale
+    v[bad] = np.nan
+    return v
+
+
+def any_invalid(values, name: str, scale: float = 1.0) -> bool:
+    """Whether any finite value of ``values`` lies outside :data:`VALID_RANGE` of ``name``."""
+    v = np.asarray(values, dtype=float)
+    return bool(np.any(np.isfinite(v) & ~np.isfinite(valid_only(v, name, scale))))
+
+
+def mark_invalid(ax, name: str, scale: float = 1.0, note: bool = True, label=None) -> None:
+    """Grey the part of ``ax``'s y range outside :data:`VALID_RANGE` of ``name`` (hatched)
+    and, with ``note``, say so inside it. Call after the data are drawn (uses the limits)."""
+    low, high = VALID_RANGE[name]
+    y0, y1 = ax.get_ylim()
+    spans = []
+    if low is not None and y0 < low * scale:
+        spans.append((y0, low * scale))
+    if high is not None and y1 > high * scale:
+        spans.append((high * scale, y1))
+    for k, (a, b) in enumerate(spans):
+        ax.axhspan(
+            a,
+            b,
+            facecolor=INVALID_COLOR,
+            alpha=0.25,
+            hatch="///",
+            edgecolor="0.6",
+            lw=0,
+            label=label if k == 0 else None,
+            zorder=0,
+        )
+        if note and (b - a) > 0.08 * (y1 - y0):
+            y = a + 0.5 * (b - a)
+            ax.text(
+                0.98,
+                y,
+                INVALID_NOTE,
+                transform=ax.get_yaxis_transform(),
+                ha="right",
+                va="center",
+                fontsize=6,
+                color="0.3",
+                zorder=5,
+            )
+    ax.set_ylim(y0, y1)
+
+
+def legend_outside(ax_or_fig, *, ncol: int = 1, **kwargs):
+    """A legend right of the axes (or below a figure), so it hides no data."""
+    if hasattr(ax_or_fig, "add_subplot"):  # a Figure: below the axes, centred
+        kwargs = {"loc": "lower center", "bbox_to_anchor": (0.5, -0.02), **kwargs}
+        return ax_or_fig.legend(ncol=ncol, **kwargs)
+    kwargs = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0, **kwargs}
+    return ax_or_fig.legend(ncol=ncol, **kwargs)
 
 
 def savefig(fig, path) -> None:

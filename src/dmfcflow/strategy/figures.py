@@ -1,56 +1,133 @@
-"""Figures of the strategy stage (paper Fig. 4 and Fig. 7 style) and convergence."""
+"""Figures of the strategy stage (paper Fig. 4 and Fig. 7 style), power density,
+convergence and the one-glance overview of a scenario. Each returns a matplotlib
+Figure; the caller saves it with :func:`dmfcflow.report.plotting.savefig`.
+
+Model curves are drawn only where the model is valid (V >= 0 V, 0 <= eta <= 1); the
+rest of the axis is greyed and marked (:func:`dmfcflow.report.plotting.mark_invalid`).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 
+import numpy as np
 import pandas as pd
 
-from dmfcflow.report import plotting  # noqa: F401  (shared style)
+from dmfcflow.model.quantities import label
+from dmfcflow.report import plotting
 from dmfcflow.report.plotting import COLORS, plt
 from dmfcflow.strategy.problems import Scenario
 from dmfcflow.strategy.types import Strategy
 
+#: Colour and line style of each optimised curve (strategy, algorithm).
+STYLES: dict[tuple[str, str], tuple[str, str]] = {
+    ("regular", "GA"): (COLORS[0], "-"),
+    ("regular", "PSO"): (COLORS[0], "--"),
+    ("adaptive", "GA"): (COLORS[1], "-"),
+    ("adaptive", "PSO"): (COLORS[2], "--"),
+}
+CASE_STYLES = ("--", ":", "-.")
 
-def _band(ax, scenario: Scenario):
-    lo = scenario.V_set_V * (1 - scenario.band_pct / 100)
-    hi = scenario.V_set_V * (1 + scenario.band_pct / 100)
+
+def _case_name(name: str) -> str:
+    return name.replace("_", " ").capitalize()
+
+
+def _curve_name(strategy: str, algorithm: str) -> str:
+    if algorithm in ("none", "", None):
+        return _case_name(strategy)
+    return f"{strategy.capitalize()} ({algorithm})"
+
+
+def _band(ax, scenario: Scenario, y_scale: float = 1.0):
+    lo = scenario.V_set_V * (1 - scenario.band_pct / 100) * y_scale
+    hi = scenario.V_set_V * (1 + scenario.band_pct / 100) * y_scale
     ax.axhspan(lo, hi, color="0.85", alpha=0.6, lw=0, label=f"$\\pm${scenario.band_pct:g} % band")
-    ax.axhline(scenario.V_set_V, color="0.4", lw=0.8, ls=":")
+    ax.axhline(scenario.V_set_V * y_scale, color="0.4", lw=0.8, ls=":")
 
 
-def _plot_pieces(ax, frame: pd.DataFrame, label: str, color, ls="-"):
-    first = True
+def _plot_pieces(ax, frame: pd.DataFrame, text: str, color, ls="-", y="V_V", name="V_V"):
+    """One line per section; values outside the model's validity are not drawn."""
+    first, invalid = True, False
     for _, piece in frame.groupby("section", sort=True):
-        ax.plot(piece["j_A_cm2"], piece["V_V"], color=color, ls=ls, label=label if first else None)
+        values = piece[y].to_numpy(float)
+        invalid |= plotting.any_invalid(values, name)
+        ax.plot(
+            piece["j_A_cm2"],
+            plotting.valid_only(values, name),
+            color=color,
+            ls=ls,
+            label=text if first else None,
+        )
         first = False
+    return invalid
+
+
+def _optimised(curves: pd.DataFrame):
+    for (strategy, algorithm), (color, ls) in STYLES.items():
+        grp = curves[(curves["strategy"] == strategy) & (curves["algorithm"] == algorithm)]
+        if len(grp):
+            yield strategy, algorithm, grp, color, ls
+
+
+def _cases(curves: pd.DataFrame):
+    cases = curves[curves["algorithm"] == "none"]
+    for k, (name, grp) in enumerate(cases.groupby("strategy", sort=True)):
+        yield name, grp, k
 
 
 def strategies_figure(curves: pd.DataFrame, scenario: Scenario):
     """Top: the unoptimised cases; bottom: regular (GA, PSO) and adaptive (GA, PSO)."""
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(5.0, 6.0), sharex=True)
-    cases = curves[curves["algorithm"] == "none"]
-    for k, (name, grp) in enumerate(cases.groupby("strategy", sort=True)):
-        _plot_pieces(top, grp, name.replace("_", " ").capitalize(), COLORS[k % len(COLORS)])
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
+    invalid = False
+    for name, grp, k in _cases(curves):
+        invalid |= _plot_pieces(top, grp, _case_name(name), COLORS[k % len(COLORS)])
     _band(top, scenario)
-    top.set_ylabel("V (V)")
-    top.set_title(f"{scenario.name}: unoptimised cases")
-    top.legend(loc="best")
-    styles = {
-        ("regular", "GA"): (COLORS[0], "-"),
-        ("regular", "PSO"): (COLORS[0], "--"),
-        ("adaptive", "GA"): (COLORS[1], "-"),
-        ("adaptive", "PSO"): (COLORS[2], "--"),
-    }
-    for (strategy, algorithm), (color, ls) in styles.items():
-        grp = curves[(curves["strategy"] == strategy) & (curves["algorithm"] == algorithm)]
-        if len(grp):
-            _plot_pieces(bottom, grp, f"{strategy.capitalize()} ({algorithm})", color, ls)
+    top.set_ylabel(label("V_V"))
+    top.set_title(f"{scenario.name}: unoptimised cases (paper Table 2)")
+    for strategy, algorithm, grp, color, ls in _optimised(curves):
+        invalid |= _plot_pieces(bottom, grp, _curve_name(strategy, algorithm), color, ls)
     _band(bottom, scenario)
-    bottom.set_xlabel("j (A/cm$^2$)")
-    bottom.set_ylabel("V (V)")
+    bottom.set_xlabel(label("j_A_cm2"))
+    bottom.set_ylabel(label("V_V"))
     bottom.set_title("optimised strategies")
-    bottom.legend(loc="best")
+    for ax in (top, bottom):
+        if invalid:
+            plotting.mark_invalid(ax, "V_V", label="V < 0: " + plotting.INVALID_NOTE)
+        plotting.legend_outside(ax)
+    fig.tight_layout()
+    return fig
+
+
+def power_figure(curves: pd.DataFrame, scenario: Scenario):
+    """Power density P = V j against j: the Table 2 cases (grey) and the strategies."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    frame = curves.assign(P_W_cm2=1e3 * curves["V_V"] * curves["j_A_cm2"])
+    invalid = False
+    for name, grp, k in _cases(frame):
+        invalid |= _plot_pieces(
+            ax, grp, _case_name(name), "0.45", CASE_STYLES[k % 3], "P_W_cm2", "P_W_cm2"
+        )
+    for strategy, algorithm, grp, color, ls in _optimised(frame):
+        text = _curve_name(strategy, algorithm)
+        invalid |= _plot_pieces(ax, grp, text, color, ls, "P_W_cm2", "P_W_cm2")
+    j = np.linspace(scenario.j_min_A_cm2, scenario.j_max_A_cm2, 50)
+    ax.fill_between(
+        j,
+        1e3 * (1 - scenario.band_pct / 100) * scenario.V_set_V * j,
+        1e3 * (1 + scenario.band_pct / 100) * scenario.V_set_V * j,
+        color="0.85",
+        alpha=0.6,
+        lw=0,
+        label=f"$V$ in the $\\pm${scenario.band_pct:g} % band",
+    )
+    ax.set_xlabel(label("j_A_cm2"))
+    ax.set_ylabel(label("P_W_cm2", prefix="m"))
+    ax.set_title(f"{scenario.name}: power density $P = V j$")
+    if invalid:
+        plotting.mark_invalid(ax, "P_W_cm2", label="P < 0: " + plotting.INVALID_NOTE)
+    plotting.legend_outside(ax)
+    fig.tight_layout()
     return fig
 
 
@@ -59,28 +136,33 @@ def scenarios_figure(
 ):
     """One panel per scenario: the adaptive strategies (GA, PSO) within their band (Fig. 7)."""
     names = sorted(curves_by_scenario)
-    fig, axes = plt.subplots(1, len(names), figsize=(4.0 * len(names), 3.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(names), figsize=(3.6 * len(names), 3.4), squeeze=False)
     for ax, name in zip(axes[0], names, strict=True):
         curves = curves_by_scenario[name]
         scenario = scenarios[name]
-        for algorithm, color, ls in (("GA", COLORS[1], "-"), ("PSO", COLORS[2], "--")):
-            grp = curves[(curves["strategy"] == "adaptive") & (curves["algorithm"] == algorithm)]
-            if len(grp):
-                _plot_pieces(ax, grp, f"Adaptive ({algorithm})", color, ls)
+        invalid = False
+        for strategy, algorithm, grp, color, ls in _optimised(curves):
+            if strategy == "adaptive":
+                invalid |= _plot_pieces(ax, grp, _curve_name(strategy, algorithm), color, ls)
         _band(ax, scenario)
+        if invalid:
+            plotting.mark_invalid(ax, "V_V", label="V < 0: " + plotting.INVALID_NOTE)
         ax.set_title(
-            f"{name}: $\\pm${scenario.band_pct:g} %, "
-            f"[{scenario.j_min_A_cm2:g}, {scenario.j_max_A_cm2:g}] A/cm$^2$"
+            f"{name}\n$\\pm${scenario.band_pct:g} %, "
+            f"$j$ in [{scenario.j_min_A_cm2:g}, {scenario.j_max_A_cm2:g}] A cm$^{{-2}}$",
+            fontsize=9,
         )
-        ax.set_xlabel("j (A/cm$^2$)")
-        ax.set_ylabel("V (V)")
-        ax.legend(loc="best", fontsize=7)
+        ax.set_xlabel(label("j_A_cm2"))
+        ax.set_ylabel(label("V_V"))
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    plotting.legend_outside(fig, handles=handles, labels=labels, ncol=len(labels))
     return fig
 
 
 def convergence_figure(strategies: Iterable[Strategy]):
     """Best objective against evaluations: regular (left) and adaptive per section (right)."""
-    fig, (left, right) = plt.subplots(1, 2, figsize=(8.0, 3.2))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.4))
     colors = {"GA": COLORS[0], "PSO": COLORS[1]}
     for strat in sorted(strategies, key=lambda s: (s.kind, s.algorithm)):
         hist = pd.DataFrame(strat.history)
@@ -103,13 +185,106 @@ def convergence_figure(strategies: Iterable[Strategy]):
                     ls=["-", "--", ":", "-."][k % 4],
                     label=f"{strat.algorithm} section {k + 1}",
                 )
-    left.set_xlabel("evaluations")
-    left.set_ylabel("largest |deviation| (%)")
+    left.set_xlabel("evaluations $n$")
+    left.set_ylabel(r"largest $|\Delta V / V_{set}|$ (%)")
     left.set_title("regular")
-    right.set_xlabel("evaluations (per section)")
-    right.set_ylabel("eq. 2 objective")
+    right.set_xlabel("evaluations $n$ (per section)")
+    right.set_ylabel("eq. 2 objective $f$")
     right.set_yscale("log")
     right.set_title("adaptive")
     for ax in (left, right):
-        ax.legend(loc="best")
+        if ax.get_legend_handles_labels()[0]:
+            plotting.legend_outside(ax, fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _bench_panel(ax, plant: pd.DataFrame, scenario: Scenario):
+    """Deviation from V_set against j: model (line) and virtual bench (markers)."""
+    ax.axhspan(-scenario.band_pct, scenario.band_pct, color="0.85", alpha=0.6, lw=0)
+    ax.axhline(0.0, color="0.4", lw=0.8, ls=":")
+    for strategy, algorithm, grp, color, ls in _optimised(plant):
+        text = f"{_curve_name(strategy, algorithm)}, bench"
+        for _, piece in grp.groupby("section", sort=True):
+            ax.plot(piece["j_A_cm2"], piece["deviation_model_pct"], color=color, ls=ls, lw=1.0)
+            step = max(1, len(piece) // 12)
+            ax.plot(
+                piece["j_A_cm2"].iloc[::step],
+                piece["deviation_plant_pct"].iloc[::step],
+                "o" if algorithm == "GA" else "x",
+                color=color,
+                ms=3,
+                label=text,
+            )
+            text = None
+    ax.plot([], [], "-", color="0.3", lw=1.0, label="model (line)")
+    ax.set_xlabel(label("j_A_cm2"))
+    ax.set_ylabel(label("deviation_pct"))
+    ax.set_title("(b) bench check: model and virtual bench")
+
+
+def _efficiency_panel(ax, efficiency: pd.DataFrame):
+    """eta(j) in %, with the current-density mean of each curve in the legend."""
+    from dmfcflow.analysis.efficiency import mean_over_current
+
+    invalid = False
+    for name, grp, k in _cases(efficiency):
+        mean = 100 * mean_over_current(grp["j_A_cm2"], plotting.valid_only(grp["eta"], "eta"))
+        invalid |= plotting.any_invalid(grp["eta"], "eta")
+        ax.plot(
+            grp["j_A_cm2"],
+            100 * plotting.valid_only(grp["eta"], "eta"),
+            color="0.45",
+            ls=CASE_STYLES[k % 3],
+            label=f"{_case_name(name)}: mean {mean:.1f} %",
+        )
+    for strategy, algorithm, grp, color, ls in _optimised(efficiency):
+        mean = 100 * mean_over_current(grp["j_A_cm2"], plotting.valid_only(grp["eta"], "eta"))
+        text = f"{_curve_name(strategy, algorithm)}: mean {mean:.1f} %"
+        invalid |= _plot_pieces(ax, grp.assign(eta=100 * grp["eta"]), text, color, ls, "eta")
+    if invalid:
+        plotting.mark_invalid(ax, "eta", scale=100.0, label=plotting.INVALID_NOTE)
+    ax.set_xlabel(label("j_A_cm2"))
+    ax.set_ylabel(label("eta", unit_tex="%"))
+    ax.set_title("(c) energy conversion efficiency (paper eq. 3)")
+
+
+def overview_figure(
+    curves: pd.DataFrame, plant: pd.DataFrame, efficiency: pd.DataFrame, scenario: Scenario
+):
+    """One glance at a scenario: (a) the band with the regular and adaptive strategies,
+    (b) the virtual-bench check, (c) the efficiency, (d) largest deviations per curve."""
+    fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.0))
+    (a, b), (c, d) = axes
+    invalid = False
+    for strategy, algorithm, grp, color, ls in _optimised(curves):
+        invalid |= _plot_pieces(a, grp, _curve_name(strategy, algorithm), color, ls)
+    _band(a, scenario)
+    if invalid:
+        plotting.mark_invalid(a, "V_V", label="V < 0: " + plotting.INVALID_NOTE)
+    a.set_xlabel(label("j_A_cm2"))
+    a.set_ylabel(label("V_V"))
+    a.set_title(f"(a) regular and adaptive strategies, $V_{{set}}$ = {scenario.V_set_V:g} V")
+    _bench_panel(b, plant, scenario)
+    _efficiency_panel(c, efficiency)
+    rows = [
+        (
+            _curve_name(s, al),
+            g["deviation_model_pct"].abs().max(),
+            g["deviation_plant_pct"].abs().max(),
+        )
+        for s, al, g, _, _ in _optimised(plant)
+    ]
+    y = np.arange(len(rows))
+    d.barh(y - 0.2, [r[1] for r in rows], height=0.4, color=COLORS[0], label="model")
+    d.barh(y + 0.2, [r[2] for r in rows], height=0.4, color=COLORS[4], label="virtual bench")
+    d.axvline(scenario.band_pct, color="k", lw=1.0, ls="--", label=f"band {scenario.band_pct:g} %")
+    d.set_yticks(y, [r[0] for r in rows])
+    d.invert_yaxis()
+    d.set_xlabel(r"largest $|\Delta V / V_{set}|$ (%)")
+    d.set_title("(d) largest deviation from $V_{set}$")
+    for ax in axes.flat:
+        plotting.legend_outside(ax, fontsize=7)
+    fig.suptitle(f"Scenario {scenario.name}")
+    fig.tight_layout()
     return fig
