@@ -19,6 +19,7 @@ from dmfcflow.analysis.efficiency import (
     validation_summary,
 )
 from dmfcflow.model import constants
+from dmfcflow.report.plotting import savefig
 
 
 def test_constants_and_voltage_equivalent():
@@ -161,7 +162,9 @@ def test_efficiency_along_curves_and_summary(tmp_path):
     gain = adaptive_gain(summary)
     assert set(gain) == {"GA"}
     assert gain["GA"] == pytest.approx(summary[2]["mean_eta"] - summary[1]["mean_eta"])
-    plot_efficiency(table, summary, tmp_path / "eta.png")
+    figure = plot_efficiency(table, summary)
+    assert len(figure.axes) == 2 and not list(tmp_path.iterdir())  # returns, never writes
+    savefig(figure, tmp_path / "eta.png")
     assert (tmp_path / "eta.png").stat().st_size > 1000
 
 

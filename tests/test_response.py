@@ -12,6 +12,7 @@ from dmfcflow.analysis.response import (
     response_table,
     step_metrics,
 )
+from dmfcflow.report.plotting import savefig
 
 
 def first_order(tau, dV=0.04, V0=0.34, t_step=20.0, t_end=80.0, dt=0.1, noise=0.0, seed=0):
@@ -112,7 +113,9 @@ def test_response_table(tmp_path):
     assert traces.groupby("step_id").t_rel_s.min().to_dict() == pytest.approx(
         {"air": -20.0, "double": -30.0}
     )
-    plot_response(table, traces, tmp_path / "r.png")
+    figure = plot_response(table, traces)
+    assert len(figure.axes) >= 2 and not list(tmp_path.iterdir())  # returns, never writes
+    savefig(figure, tmp_path / "r.png")
     assert (tmp_path / "r.png").stat().st_size > 1000
 
 

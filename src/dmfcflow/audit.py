@@ -25,7 +25,7 @@ from dmfcflow.paper import (
     regular_end_voltages,
     unoptimised_voltages,
 )
-from dmfcflow.report.plotting import plt
+from dmfcflow.report.plotting import mark_invalid, plt
 
 PAPER = paper()["short_citation"]
 
@@ -307,7 +307,18 @@ def plot_audit(points, ranges, reach, summary):
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
     ax = axes[0]
     stated = points[points.reported_V_V.notna()]
-    ax.plot(stated.reported_V_V, stated.predicted_V_V, "o", label="stated values")
+    ok = stated.predicted_V_V >= 0
+    ax.plot(
+        stated.reported_V_V[ok], stated.predicted_V_V[ok], "o", color="C0", label="stated values"
+    )
+    ax.plot(
+        stated.reported_V_V[~ok],
+        stated.predicted_V_V[~ok],
+        "o",
+        color="C0",
+        mfc="none",
+        label="stated values, prediction invalid",
+    )
     band = points[points.reported_V_V.isna()]
     mid = 0.5 * (band.reported_min_V + band.reported_max_V)
     ax.errorbar(
@@ -315,36 +326,49 @@ def plot_audit(points, ranges, reach, summary):
         band.predicted_V_V,
         xerr=0.5 * (band.reported_max_V - band.reported_min_V),
         fmt="s",
+        mfc="none",
         ms=3,
         alpha=0.7,
         label="adaptive section ends (band)",
     )
     lim = [min(-0.8, points.predicted_V_V.min()), 0.6]
-    ax.plot(lim, lim, "k--", lw=0.8)
+    ax.plot(lim, lim, "k--", lw=0.8, label="1:1")
     ax.set(
-        xlabel="paper voltage (V)",
-        ylabel="printed-set prediction (V)",
+        xlabel="paper " + label("V_V"),
+        ylabel="printed-set prediction " + label("V_V"),
         title="Printed coefficients vs the paper's voltages",
     )
-    ax.legend(loc="upper left")
+    # a prediction below 0 V is outside eq. 1's validity: it shows the printed set fails
+    mark_invalid(ax, "V_V", label="$V$ < 0: outside the model's validity")
+    ax.legend(loc="upper left", fontsize=7)
     ax = axes[1]
     j = np.array([r["j_A_cm2"] for r in ranges])
+    V_lo = np.array([r["V_min_V"] for r in ranges], float)
+    V_hi = np.array([r["V_max_V"] for r in ranges], float)
+    valid = V_hi > 0
     ax.fill_between(
         j,
-        [r["V_min_V"] for r in ranges],
-        [r["V_max_V"] for r in ranges],
+        np.maximum(V_lo, 0.0),
+        np.maximum(V_hi, 0.0),
+        where=valid,
         alpha=0.3,
-        label="reachable over the bounds",
+        label="reachable over the bounds ($V$ ≥ 0)",
     )
     lo = reach["V_set_V"] * (1 - reach["band_pct"] / 100)
     hi = reach["V_set_V"] * (1 + reach["band_pct"] / 100)
-    ax.axhspan(lo, hi, color="C2", alpha=0.25, label=f"V_set ± {reach['band_pct']:g} %")
+    ax.axhspan(lo, hi, color="C2", alpha=0.25, label=f"$V_{{set}}$ ± {reach['band_pct']:g} %")
     ax.set(xlabel=label("j_A_cm2"), ylabel=label("V_V"), title="Reachable voltage, printed set")
-    ax.legend(loc="lower left")
+    ax.set_ylim(min(-0.1, float(np.min(V_lo)) - 0.05), max(0.45, hi + 0.05))
+    mark_invalid(ax, "V_V", label="$V$ < 0: outside the model's validity")
+    ax.legend(loc="lower left", fontsize=7)
     ax = axes[2]
     top = summary[summary.half_unit.notna()].head(12)
     ax.barh(top.coefficient[::-1], top.max_abs_delta_V_V[::-1] * 1000)
     ax.set_xscale("log")
-    ax.set(xlabel="largest |ΔV| (mV)", title="Half a unit of the last printed digit")
+    ax.set(
+        xlabel=r"largest $|\Delta V|$ (mV)",
+        ylabel="coefficient",
+        title="Half a unit of the last printed digit",
+    )
     fig.tight_layout()
     return fig

@@ -7,6 +7,7 @@ import pandas as pd
 from dmfcflow.analysis import efficiency
 from dmfcflow.model.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
 from dmfcflow.model.crossover import CrossoverModel
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -42,9 +43,8 @@ def main(snakemake):
         },
         snakemake.output.summary,
     )
-    efficiency.plot_efficiency(
-        table, summary, snakemake.output.figure, title=f"{prm.scenario}: efficiency"
-    )
+    figure = efficiency.plot_efficiency(table, summary, title=f"{prm.scenario}: efficiency")
+    savefig(figure, snakemake.output.figure)
 
 
 run(snakemake, main)

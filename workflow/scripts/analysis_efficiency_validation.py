@@ -7,6 +7,7 @@ from dmfcflow.data.rawdata import load_raw
 from dmfcflow.model.crossover import CrossoverModel
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.model.semi_empirical import cell_voltage
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -58,7 +59,7 @@ def main(snakemake):
         },
         snakemake.output.summary,
     )
-    efficiency.plot_validation(points, snakemake.output.figure)
+    savefig(efficiency.plot_validation(points), snakemake.output.figure)
 
 
 run(snakemake, main)

@@ -4,6 +4,7 @@ import logging
 
 from dmfcflow.analysis import response
 from dmfcflow.data.rawdata import load_raw
+from dmfcflow.report.plotting import savefig
 from dmfcflow.workflow_support import DmfcflowError, run, write_csv
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -27,7 +28,7 @@ def main(snakemake):
         log.info("%s (%s): dV %.4f V", row["step_id"], row["description"], row["dV_V"])
     write_csv(table, snakemake.output.table)
     traces = response.relative_traces(raw.steps, raw.step_response)
-    response.plot_response(table, traces, snakemake.output.figure)
+    savefig(response.plot_response(table, traces), snakemake.output.figure)
 
 
 run(snakemake, main)

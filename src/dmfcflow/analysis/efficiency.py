@@ -273,16 +273,26 @@ def _curve_label(strategy: str, algorithm: str) -> str:
     return strategy if algorithm in ("none", "", None) else f"{strategy} ({algorithm})"
 
 
-def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str = "") -> None:
-    """eta(j) of every curve (paper Fig. 9 bottom) and the mean eta per curve."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_efficiency(table: pd.DataFrame, summary: list[dict], title: str = ""):
+    """Figure: eta(j) of every curve (paper Fig. 9 bottom) and the mean eta per curve.
 
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8), width_ratios=[3, 2])
+    Efficiencies outside [0, 1] are outside the model's validity: not drawn, and the
+    region is hatched."""
+    from dmfcflow.report.plotting import (
+        INVALID_NOTE,
+        invalid_spans,
+        legend_outside,
+        mark_invalid,
+        plt,
+        valid_only,
+    )
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 3.8), width_ratios=[3, 2])
     colours = {"regular": "C0", "adaptive": "C1"}
     algo_styles = ["-", "-.", ":"]
     case_styles = ["--", ":", "-."]
     algorithms = list(dict.fromkeys(a for a in table["algorithm"] if a != "none"))
-    n_case = 0
+    n_case, invalid = 0, []
     for (strategy, algorithm), group in table.groupby(["strategy", "algorithm"], sort=False):
         if strategy in colours:
             style = dict(
@@ -294,42 +304,56 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str =
         else:
             style = dict(color="0.45", ls=case_styles[n_case % 3], lw=1.1)
             n_case += 1
-        ax.plot(
-            group["j_A_cm2"], 100 * group["eta"], label=_curve_label(strategy, algorithm), **style
-        )
+        invalid += invalid_spans(group["j_A_cm2"], group["eta"], "eta")
+        eta = 100 * valid_only(group["eta"], "eta")
+        ax.plot(group["j_A_cm2"], eta, label=_curve_label(strategy, algorithm), **style)
     ax.set(
-        xlabel=label("j_A_cm2"), ylabel=r"$\eta$ (%)", title=title or "Energy conversion efficiency"
+        xlabel=label("j_A_cm2"),
+        ylabel=label("eta", unit_tex="%"),
+        title=title or "Energy conversion efficiency",
     )
-    ax.legend(fontsize=7)
+    if invalid:
+        note = f"$\\eta$ outside [0, 1]: {INVALID_NOTE}"
+        mark_invalid(ax, "eta", scale=100.0, label=note, x_spans=invalid)
+    legend_outside(ax, fontsize=7)
     labels = [_curve_label(r["strategy"], r["algorithm"]) for r in summary]
     means = [100 * r["mean_eta"] if r["mean_eta"] is not None else np.nan for r in summary]
     bars = bx.barh(labels[::-1], means[::-1], color="C0")
     bx.bar_label(bars, fmt="%.2f", fontsize=7, padding=2)
-    bx.set(xlabel="mean η over j (%)", title="Mean efficiency")
+    bx.set(xlabel=r"mean $\eta$ over $j$ (%)", title="Mean efficiency")
+    bx.set_xlim(right=1.15 * max([m for m in means if np.isfinite(m)], default=1.0))
     fig.tight_layout()
-    savefig(fig, path)
+    return fig
 
 
-def plot_validation(points: pd.DataFrame, path) -> None:
-    """Measured (CO2-based) vs model efficiency of the validation runs."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_validation(points: pd.DataFrame):
+    """Figure: measured (CO2-based) vs model efficiency of the validation runs."""
+    from dmfcflow.report.plotting import INVALID_NOTE, invalid_spans, mark_invalid, plt, valid_only
 
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.4))
+    invalid = []
     for i, (run_id, group) in enumerate(points.groupby("run_id", sort=True)):
         color = f"C{i % 7}"
         g = group.sort_values("j_A_cm2", kind="stable")
-        ax.plot(g["j_A_cm2"], 100 * g["eta_meas"], "o", color=color, ms=3, label=f"{run_id} CO₂")
-        ax.plot(g["j_A_cm2"], 100 * g["eta_model"], "-", color=color, label=f"{run_id} model")
+        invalid += invalid_spans(g["j_A_cm2"], g["eta_model"], "eta")
+        ax.plot(g["j_A_cm2"], 100 * g["eta_meas"], "o", color=color, ms=3)
+        ax.plot(g["j_A_cm2"], 100 * valid_only(g["eta_model"], "eta"), "-", color=color)
+        ax.plot([], [], "o-", color=color, ms=3, label=str(run_id))
         bx.plot(g["j_A_cm2"], 1e9 * g["N_cross_meas_mol_s_cm2"], "o", color=color, ms=3)
         bx.plot(g["j_A_cm2"], 1e9 * g["N_cross_model_mol_s_cm2"], "-", color=color)
     ax.set(
-        xlabel=label("j_A_cm2"), ylabel=r"$\eta$ (%)", title="Efficiency: measured (dots) vs model"
+        xlabel=label("j_A_cm2"),
+        ylabel=label("eta", unit_tex="%"),
+        title="Efficiency: from CO$_2$ (dots), model (lines)",
     )
-    ax.legend(fontsize=7, ncols=2)
+    if invalid:
+        mark_invalid(ax, "eta", scale=100.0, label=INVALID_NOTE, x_spans=invalid)
     bx.set(
         xlabel=label("j_A_cm2"),
-        ylabel="N_cross (nmol s⁻¹ cm⁻²)",
-        title="Crossover: cathode CO₂ (dots) vs sub-model",
+        ylabel=label("N_cross_mol_s_cm2", prefix="n"),
+        title="Crossover: cathode CO$_2$ (dots), sub-model (lines)",
     )
-    fig.tight_layout()
-    savefig(fig, path)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), title="validation run")
+    return fig

@@ -201,7 +201,8 @@ def _location(point: str) -> str:
 
 def plot_mechanism(table: pd.DataFrame, title: str = ""):
     """Mean and standard deviation of the interface concentration vs j (paper Fig. 6)."""
-    from dmfcflow.report.plotting import plt
+    from dmfcflow.model.quantities import label
+    from dmfcflow.report.plotting import legend_outside, plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     colours = {"regular": "C0", "adaptive": "C1"}
@@ -218,17 +219,19 @@ def plot_mechanism(table: pd.DataFrame, title: str = ""):
         )
         axes[0].plot(g["j_A_cm2"], g["c_interface_mean_mol_L"], **style)
         axes[1].plot(g["j_A_cm2"], g["c_interface_std_mol_L"], **style)
-    axes[0].set(xlabel="j (A/cm²)", ylabel="mean c_interface (mol/L)", title="(a) Mean")
-    axes[1].set(xlabel="j (A/cm²)", ylabel="std of c_interface (mol/L)", title="(b) Std")
-    axes[0].legend(fontsize=7)
+    c_int = label("c_interface_mol_L")
+    axes[0].set(xlabel=label("j_A_cm2"), ylabel="mean " + c_int, title="(a) mean along the channel")
+    axes[1].set(xlabel=label("j_A_cm2"), ylabel="std of " + c_int, title="(b) standard deviation")
     if title:
         fig.suptitle(title)
+    legend_outside(axes[1], fontsize=7)
     fig.tight_layout()
     return fig
 
 
 def plot_profiles(profiles: pd.DataFrame, title: str = ""):
     """Interface concentration along the channel at every evaluation point (cf. Fig. 5)."""
+    from dmfcflow.model.quantities import label
     from dmfcflow.report.plotting import plt
 
     algorithms = list(dict.fromkeys(profiles["algorithm"])) or ["none"]
@@ -260,8 +263,7 @@ def plot_profiles(profiles: pd.DataFrame, title: str = ""):
                 )
             if len(sub):
                 j = sub["j_A_cm2"].iloc[0]
-                ax.set_title(f"{algorithm}: {loc}, j = {j:.4g} A/cm²", fontsize=8)
-                ax.legend(fontsize=6)
+                ax.set_title(f"{algorithm}: {loc}, $j$ = {j:.4g} A cm$^{{-2}}$", fontsize=8)
             else:
                 ax.set_title(f"{algorithm}: {loc}", fontsize=8)
                 ax.text(
@@ -275,10 +277,16 @@ def plot_profiles(profiles: pd.DataFrame, title: str = ""):
                     color="0.4",
                 )
             if r == len(algorithms) - 1:
-                ax.set_xlabel("position along channel (inlet 0 → outlet 1)")
+                ax.set_xlabel("position $x$ along the channel\n(inlet 0 → outlet 1)")
             if c == 0:
-                ax.set_ylabel("c_interface (mol/L)")
+                ax.set_ylabel(label("c_interface_mol_L"))
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    handles = {}
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+    fig.tight_layout(rect=(0, 0.1 / len(algorithms), 1, 1))
+    if handles:
+        fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=len(handles))
     return fig

@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
-from dmfcflow.model.quantities import label
+from dmfcflow.model.quantities import label, quantity
 
 
 class StepResponseError(ValueError):
@@ -276,40 +276,88 @@ def relative_traces(steps: pd.DataFrame, step_response: pd.DataFrame) -> pd.Data
     return out.sort_values(["step_id", "t_s"], kind="stable").reset_index(drop=True)
 
 
-def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
-    """Voltage against time from each step with levels and t63/t90 (paper Fig. 10)."""
-    from dmfcflow.report.plotting import plt, savefig
+def _step_title(row) -> str:
+    """``S1: $F_A$ 81.2 → 140.8 sccm`` from the step's ``changed`` and before/after values."""
+    parts = []
+    for name in str(row.get("changed") or "").split("+"):
+        if name in ("", "none") or f"{name}_before" not in row:
+            continue
+        q = quantity(name)
+        tex = q.unit if q.unit_tex is None else q.unit_tex
+        parts.append(f"${q.symbol}$ {row[f'{name}_before']:g} → {row[f'{name}_after']:g} {tex}")
+    return f"{row['step_id']}: " + ("; ".join(parts) if parts else "no change")
+
+
+def _times_text(row) -> str:
+    texts = []
+    for key in ("t63", "t90"):
+        crossing, fitted = row.get(f"{key}_s", np.nan), row.get(f"{key}_fit_s", np.nan)
+        sub = key[1:]
+        if np.isfinite(crossing):
+            texts.append(f"$t_{{{sub}}}$ = {crossing:.3g} s")
+        elif np.isfinite(fitted):
+            texts.append(f"$t_{{{sub}}}$ (fit) = {fitted:.3g} s")
+    if np.isfinite(row.get("tau_fit_s", np.nan)):
+        texts.append(rf"fit $\tau$ = {row['tau_fit_s']:.3g} s")
+    return ", ".join(texts)
+
+
+def _zoom_window(row) -> tuple[float, float]:
+    """From 1 s before the step to twice the slowest response time (at least 3 s)."""
+    times = [row.get(k, np.nan) for k in ("t90_s", "t90_fit_s", "t63_s")]
+    finite = [t for t in times if np.isfinite(t)]
+    return -1.0, max(3.0, 2.0 * max(finite)) if finite else 3.0
+
+
+def _draw_step(ax, g: pd.DataFrame, row, zoom: bool) -> None:
+    ax.plot(g["t_rel_s"], g["V_V"], lw=0.9 if zoom else 0.6, color="C0", label="measured")
+    if np.isfinite(row.get("tau_fit_s", np.nan)):
+        t_fit = np.linspace(float(g["t_rel_s"].min()), float(g["t_rel_s"].max()), 2000)
+        V_fit = first_order_step(
+            t_fit, row["V0_fit_V"], row["dV_fit_V"], row["delay_fit_s"], row["tau_fit_s"]
+        )
+        ax.plot(t_fit, V_fit, lw=1.0, color="k", alpha=0.7, label="first-order fit")
+    for level in ("V_before_V", "V_after_V"):
+        ax.axhline(row[level], color="0.5", lw=0.8, ls=":", label="levels (window means)")
+    ax.axvline(0.0, color="k", lw=0.6)
+    if not zoom:
+        return
+    for key, color in (("t63", "C1"), ("t90", "C2")):
+        crossing, fitted = row.get(f"{key}_s", np.nan), row.get(f"{key}_fit_s", np.nan)
+        t, ls = (crossing, "--") if np.isfinite(crossing) else (fitted, ":")
+        if np.isfinite(t):
+            ax.axvline(t, color=color, lw=1.0, ls=ls, label=f"$t_{{{key[1:]}}}$")
+
+
+def plot_response(table: pd.DataFrame, traces: pd.DataFrame):
+    """Figure: voltage against time from each step (paper Fig. 10). Per step, top: the
+    response zoomed to a few seconds with the levels and t63/t90; bottom: the whole
+    record, the zoomed window shaded."""
+    from dmfcflow.report.plotting import plt
 
     n = max(len(table), 1)
-    ncols = min(n, 3)
-    nrows = -(-n // ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(3.6 * ncols, 2.8 * nrows), squeeze=False)
-    for ax in axes.flat[len(table) :]:
-        ax.set_visible(False)
-    for ax, row in zip(axes.flat, table.to_dict("records"), strict=False):
+    fig, axes = plt.subplots(
+        2, n, figsize=(4.2 * n, 4.6), squeeze=False, height_ratios=[3, 1.2], sharey="col"
+    )
+    for k, row in enumerate(table.to_dict("records")):
         g = traces[traces["step_id"] == row["step_id"]]
-        ax.plot(g["t_rel_s"], g["V_V"], lw=0.9, color="C0", label="measured")
-        if np.isfinite(row.get("tau_fit_s", np.nan)):
-            t_fit = np.linspace(float(g["t_rel_s"].min()), float(g["t_rel_s"].max()), 600)
-            V_fit = first_order_step(
-                t_fit, row["V0_fit_V"], row["dV_fit_V"], row["delay_fit_s"], row["tau_fit_s"]
-            )
-            ax.plot(t_fit, V_fit, lw=0.9, color="k", ls="-", alpha=0.6, label="first-order fit")
-        ax.axhline(row["V_before_V"], color="0.5", lw=0.8, ls=":")
-        ax.axhline(row["V_after_V"], color="0.5", lw=0.8, ls=":")
-        ax.axvline(0.0, color="k", lw=0.6)
-        for key, color in (("t63", "C1"), ("t90", "C2")):
-            crossing, fitted = row.get(f"{key}_s", np.nan), row.get(f"{key}_fit_s", np.nan)
-            if np.isfinite(crossing):
-                ax.axvline(
-                    crossing, color=color, lw=1.0, ls="--", label=f"{key} = {crossing:.3g} s"
-                )
-            elif np.isfinite(fitted):
-                ax.axvline(
-                    fitted, color=color, lw=1.0, ls=":", label=f"{key} (fit) = {fitted:.3g} s"
-                )
-        ax.set_title(f"{row['step_id']}: {row['description'] or 'no change'}", fontsize=7)
-        ax.set(xlabel=r"$t - t_{step}$ (s)", ylabel=label("V_V"))
-        ax.legend(fontsize=6, loc="best")
-    fig.tight_layout()
-    savefig(fig, path)
+        zoom_ax, full_ax = axes[0, k], axes[1, k]
+        _draw_step(zoom_ax, g, row, zoom=True)
+        _draw_step(full_ax, g, row, zoom=False)
+        lo, hi = _zoom_window(row)
+        zoom_ax.set_xlim(lo, hi)
+        full_ax.axvspan(lo, hi, color="C4", alpha=0.25, lw=0, label="zoomed window")
+        zoom_ax.set_title(f"{_step_title(row)}\n{_times_text(row)}", fontsize=8)
+        zoom_ax.set(xlabel=r"$t - t_{step}$ (s)")
+        full_ax.set(xlabel=r"$t - t_{step}$ (s), whole record")
+        for ax in (zoom_ax, full_ax):
+            ax.set_ylabel(label("V_V"))
+    handles, labels = {}, []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in handles:
+                handles[lab] = h
+                labels.append(lab)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    fig.legend([handles[lab] for lab in labels], labels, loc="lower center", ncol=len(labels))
+    return fig

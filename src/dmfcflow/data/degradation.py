@@ -297,12 +297,11 @@ def plot_degradation(readings: pd.DataFrame, fit: DegradationFit, compensated: p
             "-",
             color=color,
             lw=1.0,
-            label=f"{row.j_A_cm2:g} A/cm2: {1e3 * row.slope_V_h:.3f} mV/h",
+            label=f"$j$ = {row.j_A_cm2:g} A cm$^{{-2}}$: {1e3 * row.slope_V_h:.3f} mV h$^{{-1}}$",
         )
     ax1.set_xlabel(label("t_h"))
     ax1.set_ylabel(label("V_V"))
-    ax1.set_title(f"degradation runs; common slope {1e3 * fit.common_slope_V_h:.3f} mV/h")
-    ax1.legend(fontsize=6, ncol=2)
+    ax1.set_title(f"degradation runs; common slope {1e3 * fit.common_slope_V_h:.3f} mV h$^{{-1}}$")
     runs = sorted(readings["run_id"].unique())
     deg = compensated[compensated["run_id"].isin(runs)]
     for _run_id, curve in deg.groupby("run_id", sort=True):
@@ -311,8 +310,10 @@ def plot_degradation(readings: pd.DataFrame, fit: DegradationFit, compensated: p
     ax2.plot([], [], "-", color=COLORS[1], lw=0.5, label="measured")
     ax2.plot([], [], "-", color=COLORS[0], lw=1.0, label="compensated")
     ax2.set_xlabel(label("j_A_cm2"))
-    ax2.set_ylabel(label("V_V"))
+    ax2.set_ylabel(label("V_V") + ", " + label("V_comp_V"))
     ax2.set_title(f"{len(runs)} degradation runs before / after")
     ax2.legend()
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
+    handles, labels = ax1.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower left", ncol=3, fontsize=7, bbox_to_anchor=(0.02, 0.0))
     return fig

@@ -96,7 +96,7 @@ def plot_runs(points: pd.DataFrame, params: ModelParameters, voltage_column="V_c
     runs = runs.assign(_order=runs["purpose"].map(order).fillna(len(order)))
     runs = runs.sort_values(["_order", "seq"], kind="mergesort")
     groups = [(p, g) for p, g in runs.groupby("_order", sort=True)]
-    ncol = 8
+    ncol = min(8, max(3, *(len(g) for _, g in groups)))
     rows = [int(np.ceil(len(g) / ncol)) for _, g in groups]
     fig = plt.figure(
         figsize=(1.45 * ncol, 1.3 * sum(rows) + 0.3 * len(rows) + 0.6), layout="constrained"

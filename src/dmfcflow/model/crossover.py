@@ -211,15 +211,15 @@ def fit_crossover(points: pd.DataFrame, max_nfev: int = 2000) -> CrossoverModel:
 
 def plot_crossover(points: pd.DataFrame, model: CrossoverModel):
     """Measured crossover flux (dots) against j with the model (lines), by run."""
-    from dmfcflow.report.plotting import COLORS, plt
+    from dmfcflow.report.plotting import COLORS, legend_outside, plt
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8.5, 3.6))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.0, 3.6))
     pred = model.flux_mol_s_cm2(points["j_A_cm2"], points["T_K"], points["C_M_mol_L"])
     ax1.plot(1e9 * points["N_cross_mol_s_cm2"], 1e9 * pred, "o", ms=2, alpha=0.5, color=COLORS[0])
     hi = 1e9 * float(max(points["N_cross_mol_s_cm2"].max(), np.max(pred)))
     ax1.plot([0, hi], [0, hi], "-", color="0.3", lw=0.8)
-    ax1.set_xlabel("measured N_cross (nmol/(s cm2)) from co2_ppm")
-    ax1.set_ylabel("model N_cross (nmol/(s cm2))")
+    ax1.set_xlabel("measured " + label("N_cross_mol_s_cm2", prefix="n") + ", from CO$_2$")
+    ax1.set_ylabel("model " + label("N_cross_mol_s_cm2", prefix="n"))
     ax1.set_title(f"parity, relative RMSE {100 * model.fit.get('relative_rmse', np.nan):.1f} %")
     first = points.drop_duplicates("run_id").sort_values(["C_M_mol_L", "T_K"])
     picks = first.iloc[np.linspace(0, len(first) - 1, min(6, len(first))).astype(int)]
@@ -236,8 +236,8 @@ def plot_crossover(points: pd.DataFrame, model: CrossoverModel):
             label=f"{run['run_id']}: {run['T_K']:g} K, {run['C_M_mol_L']:g} M",
         )
     ax2.set_xlabel(label("j_A_cm2"))
-    ax2.set_ylabel("N_cross (nmol/(s cm2))")
+    ax2.set_ylabel(label("N_cross_mol_s_cm2", prefix="n"))
     ax2.set_title("selected runs (dot: measured, line: model)")
-    ax2.legend(fontsize=6)
+    legend_outside(ax2, fontsize=7)
     fig.tight_layout()
     return fig

@@ -67,33 +67,65 @@ def any_invalid(values, name: str, scale: float = 1.0) -> bool:
     return bool(np.any(np.isfinite(v) & ~np.isfinite(valid_only(v, name, scale))))
 
 
-def mark_invalid(ax, name: str, scale: float = 1.0, note: bool = True, label=None) -> None:
-    """Grey the part of ``ax``'s y range outside :data:`VALID_RANGE` of ``name`` (hatched)
-    and, with ``note``, say so inside it. Call after the data are drawn (uses the limits)."""
+def invalid_spans(x, values, name: str, scale: float = 1.0) -> list[tuple[float, float]]:
+    """The x intervals where ``values`` (finite) lie outside :data:`VALID_RANGE`, each run of
+    consecutive invalid points widened by half a grid step on both sides."""
+    x = np.asarray(x, dtype=float)
+    v = np.asarray(values, dtype=float)
+    bad = np.isfinite(v) & ~np.isfinite(valid_only(v, name, scale))
+    half = 0.5 * float(np.min(np.abs(np.diff(x)))) if x.size > 1 else 0.0
+    spans, k = [], 0
+    while k < len(bad):
+        if not bad[k]:
+            k += 1
+            continue
+        end = k
+        while end + 1 < len(bad) and bad[end + 1]:
+            end += 1
+        spans.append((float(x[k]) - half, float(x[end]) + half))
+        k = end + 1
+    return spans
+
+
+def _hatch(span_fn, a, b, label):
+    span_fn(
+        a,
+        b,
+        facecolor=INVALID_COLOR,
+        alpha=0.25,
+        hatch="///",
+        edgecolor="0.6",
+        lw=0,
+        label=label,
+        zorder=0,
+    )
+
+
+def mark_invalid(
+    ax, name: str, scale: float = 1.0, note: bool = True, label=None, x_spans=()
+) -> None:
+    """Grey (hatched) the part of ``ax``'s y range outside :data:`VALID_RANGE` of ``name``,
+    bringing a limit within a quarter of the view into it, and with ``note`` say so
+    inside. A limit far outside the view is marked instead over ``x_spans`` (the x where
+    a curve left the valid range, :func:`invalid_spans`). Call after drawing the data."""
     low, high = VALID_RANGE[name]
     y0, y1 = ax.get_ylim()
+    reach = 0.25 * (y1 - y0)
+    if low is not None and low * scale <= y0 < low * scale + reach:
+        y0 = low * scale - 0.06 * (y1 - y0)
+    if high is not None and high * scale - reach < y1 <= high * scale:
+        y1 = high * scale + 0.06 * (y1 - y0)
     spans = []
     if low is not None and y0 < low * scale:
         spans.append((y0, low * scale))
     if high is not None and y1 > high * scale:
         spans.append((high * scale, y1))
     for k, (a, b) in enumerate(spans):
-        ax.axhspan(
-            a,
-            b,
-            facecolor=INVALID_COLOR,
-            alpha=0.25,
-            hatch="///",
-            edgecolor="0.6",
-            lw=0,
-            label=label if k == 0 else None,
-            zorder=0,
-        )
+        _hatch(ax.axhspan, a, b, label if k == 0 else None)
         if note and (b - a) > 0.08 * (y1 - y0):
-            y = a + 0.5 * (b - a)
             ax.text(
                 0.98,
-                y,
+                a + 0.5 * (b - a),
                 INVALID_NOTE,
                 transform=ax.get_yaxis_transform(),
                 ha="right",
@@ -102,6 +134,10 @@ def mark_invalid(ax, name: str, scale: float = 1.0, note: bool = True, label=Non
                 color="0.3",
                 zorder=5,
             )
+    if not spans:
+        merged = sorted(x_spans)
+        for k, (a, b) in enumerate(merged):
+            _hatch(ax.axvspan, a, b, (label or INVALID_NOTE) if k == 0 else None)
     ax.set_ylim(y0, y1)
 
 

@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from dmfcflow.data.design import FACTORS
+from dmfcflow.model.quantities import label
 from dmfcflow.sensitivity.common import FACTOR_LABELS
 
 if TYPE_CHECKING:
@@ -67,7 +68,7 @@ def plot_main_effects(effects: pd.DataFrame) -> Figure:
             if r == len(j_refs) - 1:
                 ax.set_xlabel(FACTOR_LABELS[f])
             if c == 0:
-                ax.set_ylabel(f"mean V (V)\nj = {jr:g} A/cm$^2$")
+                ax.set_ylabel(f"mean {label('V_comp_V')}\nat $j$ = {jr:g} A cm$^{{-2}}$")
     handles, labels = [], []
     for ax in axes.flat:
         for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
@@ -82,17 +83,30 @@ def plot_main_effects(effects: pd.DataFrame) -> Figure:
 
 def plot_model_sweeps(sweeps: pd.DataFrame, centre: Mapping[str, float]) -> Figure:
     """One panel per factor: model voltage along the one-factor sweep, one line per j."""
-    from dmfcflow.report.plotting import plt
+    from dmfcflow.report.plotting import (
+        INVALID_NOTE,
+        invalid_spans,
+        legend_outside,
+        mark_invalid,
+        plt,
+        valid_only,
+    )
 
-    fig, axes = plt.subplots(1, len(FACTORS), figsize=(2.4 * len(FACTORS), 2.6), sharey=True)
+    fig, axes = plt.subplots(1, len(FACTORS), figsize=(2.6 * len(FACTORS) + 1, 2.8), sharey=True)
+    invalid = {}
     for ax, f in zip(axes, FACTORS, strict=True):
         d = sweeps[sweeps["factor"] == f]
         for jj, g in d.groupby("j_A_cm2", sort=True):
-            ax.plot(g[f], g["V_V"], label=f"{jj:g} A/cm$^2$")
-        ax.axvline(float(centre[f]), color="0.4", ls=":", lw=1)
+            invalid.setdefault(ax, []).extend(invalid_spans(g[f], g["V_V"], "V_V"))
+            ax.plot(g[f], valid_only(g["V_V"], "V_V"), label=f"$j$ = {jj:g} A cm$^{{-2}}$")
+        ax.axvline(float(centre[f]), color="0.4", ls=":", lw=1, label="design centre")
         ax.set_xlabel(FACTOR_LABELS[f])
-    axes[0].set_ylabel("model V (V)")
-    axes[0].legend(fontsize=7)
+    axes[0].set_ylabel("model " + label("V_V"))
+    if any(invalid.values()):
+        for ax in axes:
+            note = "$V$ < 0: " + INVALID_NOTE
+            mark_invalid(ax, "V_V", note=False, label=note, x_spans=invalid.get(ax, []))
+    legend_outside(axes[-1], fontsize=7)
     fig.suptitle("One-factor-at-a-time sweeps of the model around the design centre")
     fig.tight_layout()
     return fig

@@ -46,21 +46,22 @@ def _band(ax, scenario: Scenario, y_scale: float = 1.0):
     ax.axhline(scenario.V_set_V * y_scale, color="0.4", lw=0.8, ls=":")
 
 
-def _plot_pieces(ax, frame: pd.DataFrame, text: str, color, ls="-", y="V_V", name="V_V"):
-    """One line per section; values outside the model's validity are not drawn."""
-    first, invalid = True, False
+def _plot_pieces(ax, frame: pd.DataFrame, text: str, color, ls="-", y="V_V", name="V_V", scale=1.0):
+    """One line per section; values outside the model's validity are not drawn. Returns
+    the j intervals where they were (:func:`dmfcflow.report.plotting.invalid_spans`)."""
+    first, spans = True, []
     for _, piece in frame.groupby("section", sort=True):
         values = piece[y].to_numpy(float)
-        invalid |= plotting.any_invalid(values, name)
+        spans += plotting.invalid_spans(piece["j_A_cm2"], values, name, scale)
         ax.plot(
             piece["j_A_cm2"],
-            plotting.valid_only(values, name),
+            plotting.valid_only(values, name, scale),
             color=color,
             ls=ls,
             label=text if first else None,
         )
         first = False
-    return invalid
+    return spans
 
 
 def _optimised(curves: pd.DataFrame):
@@ -79,21 +80,21 @@ def _cases(curves: pd.DataFrame):
 def strategies_figure(curves: pd.DataFrame, scenario: Scenario):
     """Top: the unoptimised cases; bottom: regular (GA, PSO) and adaptive (GA, PSO)."""
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
-    invalid = False
+    invalid = {top: [], bottom: []}
     for name, grp, k in _cases(curves):
-        invalid |= _plot_pieces(top, grp, _case_name(name), COLORS[k % len(COLORS)])
-    _band(top, scenario)
-    top.set_ylabel(label("V_V"))
+        invalid[top] += _plot_pieces(top, grp, _case_name(name), COLORS[k % len(COLORS)])
     top.set_title(f"{scenario.name}: unoptimised cases (paper Table 2)")
     for strategy, algorithm, grp, color, ls in _optimised(curves):
-        invalid |= _plot_pieces(bottom, grp, _curve_name(strategy, algorithm), color, ls)
-    _band(bottom, scenario)
+        text = _curve_name(strategy, algorithm)
+        invalid[bottom] += _plot_pieces(bottom, grp, text, color, ls)
     bottom.set_xlabel(label("j_A_cm2"))
-    bottom.set_ylabel(label("V_V"))
     bottom.set_title("optimised strategies")
-    for ax in (top, bottom):
-        if invalid:
-            plotting.mark_invalid(ax, "V_V", label="V < 0: " + plotting.INVALID_NOTE)
+    for ax, spans in invalid.items():
+        _band(ax, scenario)
+        ax.set_ylabel(label("V_V"))
+        if spans:
+            note = "$V$ < 0: " + plotting.INVALID_NOTE
+            plotting.mark_invalid(ax, "V_V", label=note, x_spans=spans)
         plotting.legend_outside(ax)
     fig.tight_layout()
     return fig
@@ -103,14 +104,14 @@ def power_figure(curves: pd.DataFrame, scenario: Scenario):
     """Power density P = V j against j: the Table 2 cases (grey) and the strategies."""
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     frame = curves.assign(P_W_cm2=1e3 * curves["V_V"] * curves["j_A_cm2"])
-    invalid = False
+    invalid = []
     for name, grp, k in _cases(frame):
-        invalid |= _plot_pieces(
+        invalid += _plot_pieces(
             ax, grp, _case_name(name), "0.45", CASE_STYLES[k % 3], "P_W_cm2", "P_W_cm2"
         )
     for strategy, algorithm, grp, color, ls in _optimised(frame):
         text = _curve_name(strategy, algorithm)
-        invalid |= _plot_pieces(ax, grp, text, color, ls, "P_W_cm2", "P_W_cm2")
+        invalid += _plot_pieces(ax, grp, text, color, ls, "P_W_cm2", "P_W_cm2")
     j = np.linspace(scenario.j_min_A_cm2, scenario.j_max_A_cm2, 50)
     ax.fill_between(
         j,
@@ -125,7 +126,9 @@ def power_figure(curves: pd.DataFrame, scenario: Scenario):
     ax.set_ylabel(label("P_W_cm2", prefix="m"))
     ax.set_title(f"{scenario.name}: power density $P = V j$")
     if invalid:
-        plotting.mark_invalid(ax, "P_W_cm2", label="P < 0: " + plotting.INVALID_NOTE)
+        plotting.mark_invalid(
+            ax, "P_W_cm2", label="$P$ < 0: " + plotting.INVALID_NOTE, x_spans=invalid
+        )
     plotting.legend_outside(ax)
     fig.tight_layout()
     return fig
@@ -140,13 +143,15 @@ def scenarios_figure(
     for ax, name in zip(axes[0], names, strict=True):
         curves = curves_by_scenario[name]
         scenario = scenarios[name]
-        invalid = False
+        invalid = []
         for strategy, algorithm, grp, color, ls in _optimised(curves):
             if strategy == "adaptive":
-                invalid |= _plot_pieces(ax, grp, _curve_name(strategy, algorithm), color, ls)
+                invalid += _plot_pieces(ax, grp, _curve_name(strategy, algorithm), color, ls)
         _band(ax, scenario)
         if invalid:
-            plotting.mark_invalid(ax, "V_V", label="V < 0: " + plotting.INVALID_NOTE)
+            plotting.mark_invalid(
+                ax, "V_V", label="$V$ < 0: " + plotting.INVALID_NOTE, x_spans=invalid
+            )
         ax.set_title(
             f"{name}\n$\\pm${scenario.band_pct:g} %, "
             f"$j$ in [{scenario.j_min_A_cm2:g}, {scenario.j_max_A_cm2:g}] A cm$^{{-2}}$",
@@ -227,23 +232,29 @@ def _efficiency_panel(ax, efficiency: pd.DataFrame):
     """eta(j) in %, with the current-density mean of each curve in the legend."""
     from dmfcflow.analysis.efficiency import mean_over_current
 
-    invalid = False
-    for name, grp, k in _cases(efficiency):
+    frame = efficiency.assign(eta_pct=100 * efficiency["eta"])
+    invalid = []
+
+    def text(name, grp):
         mean = 100 * mean_over_current(grp["j_A_cm2"], plotting.valid_only(grp["eta"], "eta"))
-        invalid |= plotting.any_invalid(grp["eta"], "eta")
-        ax.plot(
-            grp["j_A_cm2"],
-            100 * plotting.valid_only(grp["eta"], "eta"),
-            color="0.45",
-            ls=CASE_STYLES[k % 3],
-            label=f"{_case_name(name)}: mean {mean:.1f} %",
+        return f"{name}: mean {mean:.1f} %"
+
+    for name, grp, k in _cases(frame):
+        invalid += _plot_pieces(
+            ax,
+            grp,
+            text(_case_name(name), grp),
+            "0.45",
+            CASE_STYLES[k % 3],
+            "eta_pct",
+            "eta",
+            100.0,
         )
-    for strategy, algorithm, grp, color, ls in _optimised(efficiency):
-        mean = 100 * mean_over_current(grp["j_A_cm2"], plotting.valid_only(grp["eta"], "eta"))
-        text = f"{_curve_name(strategy, algorithm)}: mean {mean:.1f} %"
-        invalid |= _plot_pieces(ax, grp.assign(eta=100 * grp["eta"]), text, color, ls, "eta")
+    for strategy, algorithm, grp, color, ls in _optimised(frame):
+        name = _curve_name(strategy, algorithm)
+        invalid += _plot_pieces(ax, grp, text(name, grp), color, ls, "eta_pct", "eta", 100.0)
     if invalid:
-        plotting.mark_invalid(ax, "eta", scale=100.0, label=plotting.INVALID_NOTE)
+        plotting.mark_invalid(ax, "eta", scale=100.0, label=plotting.INVALID_NOTE, x_spans=invalid)
     ax.set_xlabel(label("j_A_cm2"))
     ax.set_ylabel(label("eta", unit_tex="%"))
     ax.set_title("(c) energy conversion efficiency (paper eq. 3)")
@@ -256,12 +267,12 @@ def overview_figure(
     (b) the virtual-bench check, (c) the efficiency, (d) largest deviations per curve."""
     fig, axes = plt.subplots(2, 2, figsize=(11.0, 7.0))
     (a, b), (c, d) = axes
-    invalid = False
+    invalid = []
     for strategy, algorithm, grp, color, ls in _optimised(curves):
-        invalid |= _plot_pieces(a, grp, _curve_name(strategy, algorithm), color, ls)
+        invalid += _plot_pieces(a, grp, _curve_name(strategy, algorithm), color, ls)
     _band(a, scenario)
     if invalid:
-        plotting.mark_invalid(a, "V_V", label="V < 0: " + plotting.INVALID_NOTE)
+        plotting.mark_invalid(a, "V_V", label="$V$ < 0: " + plotting.INVALID_NOTE, x_spans=invalid)
     a.set_xlabel(label("j_A_cm2"))
     a.set_ylabel(label("V_V"))
     a.set_title(f"(a) regular and adaptive strategies, $V_{{set}}$ = {scenario.V_set_V:g} V")
