@@ -308,9 +308,8 @@ def plot_audit(points, ranges, reach, summary):
     ax = axes[0]
     stated = points[points.reported_V_V.notna()]
     ok = stated.predicted_V_V >= 0
-    ax.plot(
-        stated.reported_V_V[ok], stated.predicted_V_V[ok], "o", color="C0", label="stated values"
-    )
+    if ok.any():
+        ax.plot(stated.reported_V_V[ok], stated.predicted_V_V[ok], "o", color="C0", label="stated")
     ax.plot(
         stated.reported_V_V[~ok],
         stated.predicted_V_V[~ok],
@@ -359,6 +358,7 @@ def plot_audit(points, ranges, reach, summary):
     ax.axhspan(lo, hi, color="C2", alpha=0.25, label=f"$V_{{set}}$ ± {reach['band_pct']:g} %")
     ax.set(xlabel=label("j_A_cm2"), ylabel=label("V_V"), title="Reachable voltage, printed set")
     ax.set_ylim(min(-0.1, float(np.min(V_lo)) - 0.05), max(0.45, hi + 0.05))
+    ax.set_xlim(float(j.min()), float(j.max()))
     mark_invalid(ax, "V_V", label="$V$ < 0: outside the model's validity")
     ax.legend(loc="lower left", fontsize=7)
     ax = axes[2]

@@ -306,7 +306,8 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], title: str = ""):
             n_case += 1
         invalid += invalid_spans(group["j_A_cm2"], group["eta"], "eta")
         eta = 100 * valid_only(group["eta"], "eta")
-        ax.plot(group["j_A_cm2"], eta, label=_curve_label(strategy, algorithm), **style)
+        text = _curve_label(strategy, algorithm).replace("_", " ")
+        ax.plot(group["j_A_cm2"], eta, label=text, **style)
     ax.set(
         xlabel=label("j_A_cm2"),
         ylabel=label("eta", unit_tex="%"),
@@ -316,11 +317,11 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], title: str = ""):
         note = f"$\\eta$ outside [0, 1]: {INVALID_NOTE}"
         mark_invalid(ax, "eta", scale=100.0, label=note, x_spans=invalid)
     legend_outside(ax, fontsize=7)
-    labels = [_curve_label(r["strategy"], r["algorithm"]) for r in summary]
+    labels = [_curve_label(r["strategy"], r["algorithm"]).replace("_", " ") for r in summary]
     means = [100 * r["mean_eta"] if r["mean_eta"] is not None else np.nan for r in summary]
     bars = bx.barh(labels[::-1], means[::-1], color="C0")
     bx.bar_label(bars, fmt="%.2f", fontsize=7, padding=2)
-    bx.set(xlabel=r"mean $\eta$ over $j$ (%)", title="Mean efficiency")
+    bx.set(xlabel=r"mean $\eta$ over $j$ (%)", ylabel="curve", title="Mean efficiency")
     bx.set_xlim(right=1.15 * max([m for m in means if np.isfinite(m)], default=1.0))
     fig.tight_layout()
     return fig

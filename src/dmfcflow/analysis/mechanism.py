@@ -259,11 +259,12 @@ def plot_profiles(profiles: pd.DataFrame, title: str = ""):
                     g["c_interface_mol_L"],
                     ls=dashes[when],
                     color=colours.get(strategy, "C2"),
-                    label=f"{strategy} {when}".strip(),
+                    label=f"{strategy}, after the switch" if when == "after" else strategy,
                 )
             if len(sub):
                 j = sub["j_A_cm2"].iloc[0]
-                ax.set_title(f"{algorithm}: {loc}, $j$ = {j:.4g} A cm$^{{-2}}$", fontsize=8)
+                where = {"j_min": "$j_{min}$", "j_max": "$j_{max}$"}.get(loc, loc.replace("_", " "))
+                ax.set_title(f"{algorithm}: {where}, $j$ = {j:.4g} A cm$^{{-2}}$", fontsize=8)
             else:
                 ax.set_title(f"{algorithm}: {loc}", fontsize=8)
                 ax.text(

@@ -350,6 +350,7 @@ def plot_response(table: pd.DataFrame, traces: pd.DataFrame):
         zoom_ax.set_title(f"{_step_title(row)}\n{_times_text(row)}", fontsize=8)
         zoom_ax.set(xlabel=r"$t - t_{step}$ (s)")
         full_ax.set(xlabel=r"$t - t_{step}$ (s), whole record")
+        full_ax.yaxis.set_major_locator(plt.MaxNLocator(3))
         for ax in (zoom_ax, full_ax):
             ax.set_ylabel(label("V_V"))
     handles, labels = {}, []

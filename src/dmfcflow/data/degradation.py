@@ -315,5 +315,14 @@ def plot_degradation(readings: pd.DataFrame, fit: DegradationFit, compensated: p
     ax2.legend()
     fig.tight_layout(rect=(0, 0.14, 1, 1))
     handles, labels = ax1.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower left", ncol=3, fontsize=7, bbox_to_anchor=(0.02, 0.0))
+    fig.legend(
+        handles,
+        labels,
+        loc="lower left",
+        ncol=3,
+        fontsize=7,
+        bbox_to_anchor=(0.02, 0.0),
+        title="OLS slope of V at each j",
+        title_fontsize=7,
+    )
     return fig

@@ -68,7 +68,11 @@ def plot_parity(residuals: pd.DataFrame):
         for ax in axes:
             mark_invalid(ax, "V_V", note=False, label=INVALID_LABEL)
     axes[0].set_ylabel("model " + label("V_V"))
-    legend_outside(axes[1])
+    handles = {}
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+    legend_outside(axes[1], handles=list(handles.values()), labels=list(handles), title="runs")
     fig.tight_layout()
     return fig
 

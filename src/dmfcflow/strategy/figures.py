@@ -293,6 +293,7 @@ def overview_figure(
     d.set_yticks(y, [r[0] for r in rows])
     d.invert_yaxis()
     d.set_xlabel(r"largest $|\Delta V / V_{set}|$ (%)")
+    d.set_ylabel("strategy")
     d.set_title("(d) largest deviation from $V_{set}$")
     for ax in axes.flat:
         plotting.legend_outside(ax, fontsize=7)
