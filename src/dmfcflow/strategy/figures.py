@@ -160,7 +160,8 @@ def scenarios_figure(
         ax.set_xlabel(label("j_A_cm2"))
         ax.set_ylabel(label("V_V"))
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    labels = ["$V_{set}$ ± the band in each title" if "band" in lab else lab for lab in labels]
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     plotting.legend_outside(fig, handles=handles, labels=labels, ncol=len(labels))
     return fig
 
