@@ -119,6 +119,29 @@ rule analysis_response:
         "../scripts/analysis_response.py"
 
 
+# One glance at a scenario; it needs the efficiency of stage 8 besides the strategy stage.
+rule strategy_overview:
+    input:
+        curves="results/strategy/{scenario}/curves.csv",
+        plant="results/strategy/{scenario}/plant_check.csv",
+        efficiency="results/analysis/{scenario}/efficiency.csv",
+    output:
+        report(
+            "results/strategy/{scenario}/overview.png",
+            caption="../report/strategy_overview.rst",
+            category="06 Strategies",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/strategy/{scenario}/overview.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenario=lambda w: config["scenarios"][w.scenario],
+    script:
+        "../scripts/strategy_overview.py"
+
+
 STAGE_TARGETS["analysis"] = [
     *expand(
         "results/analysis/{scenario}/{name}",
@@ -135,4 +158,5 @@ STAGE_TARGETS["analysis"] = [
     ),
     *rules.analysis_efficiency_validation.output,
     *rules.analysis_response.output,
+    *expand("results/strategy/{scenario}/overview.png", scenario=SCENARIOS),
 ]

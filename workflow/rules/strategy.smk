@@ -161,30 +161,6 @@ rule strategy_summary:
         "../scripts/strategy_summary.py"
 
 
-# One glance at a scenario; it needs the efficiency of stage 8 besides the strategy stage.
-rule strategy_overview:
-    input:
-        curves=f"{STRATEGY_DIR}/curves.csv",
-        plant=f"{STRATEGY_DIR}/plant_check.csv",
-        efficiency="results/analysis/{scenario}/efficiency.csv",
-    output:
-        report(
-            f"{STRATEGY_DIR}/overview.png",
-            caption="../report/strategy_overview.rst",
-            category="06 Strategies",
-            subcategory="{scenario}",
-        ),
-    log:
-        "logs/strategy/{scenario}/overview.log",
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        scenario=lambda w: config["scenarios"][w.scenario],
-    script:
-        "../scripts/strategy_overview.py"
-
-
-STAGE_TARGETS["overview"] = expand(f"{STRATEGY_DIR}/overview.png", scenario=SCENARIOS)
 STAGE_TARGETS["strategy"] = [
     *expand(
         f"{STRATEGY_DIR}/{{name}}",
