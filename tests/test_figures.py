@@ -487,3 +487,13 @@ def test_check_figure_catches_overlap_and_raw_names():
     ax.legend(loc="center")
     with pytest.raises(AssertionError, match="legend hides data"):
         check_figure(fig)
+
+
+def test_labels_for_scaled_and_new_quantities():
+    from dmfcflow.model.quantities import label, unit
+
+    assert label("P_W_cm2") == "$P$ (W cm$^{-2}$)" and unit("P_W_cm2") == "W/cm2"
+    assert label("P_W_cm2", prefix="m") == "$P$ (mW cm$^{-2}$)"
+    assert label("N_cross_mol_s_cm2", prefix="n") == "$N_{cross}$ (nmol s$^{-1}$ cm$^{-2}$)"
+    assert label("eta", unit_tex="%") == r"$\eta$ (%)"
+    assert label("deviation_pct") == r"$\Delta V / V_{set}$ (%)"
