@@ -9,7 +9,7 @@ rule audit_printed_coefficients:
         figure=report(
             AUDIT_FIGURE,
             caption="../report/audit.rst",
-            category="1 Audit",
+            category="01 Audit",
         ),
     log:
         "logs/audit/audit_printed_coefficients.log",

@@ -65,6 +65,8 @@ CURVES = "results/strategy/{scenario}/curves.csv"
 STRATEGIES_FIGURE = "results/strategy/{scenario}/strategies.png"
 CONVERGENCE_FIGURE = "results/strategy/{scenario}/convergence.png"
 PLANT_CHECK = "results/strategy/{scenario}/plant_check.csv"
+POWER_FIGURE = "results/strategy/{scenario}/power.png"
+OVERVIEW_FIGURE = "results/strategy/{scenario}/overview.png"
 STRATEGY_SUMMARY = "results/strategy/summary.csv"
 SCENARIOS_FIGURE = "results/strategy/scenarios.png"
 # Stages 8-10, analyses

@@ -16,17 +16,17 @@ rule fit_model:
         parity=report(
             FIT_PARITY_FIGURE,
             caption="../report/fit_parity.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
         runs=report(
             FIT_RUNS_FIGURE,
             caption="../report/fit_runs.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
         validation=report(
             FIT_VALIDATION_FIGURE,
             caption="../report/fit_validation.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
     log:
         "logs/fit/fit_model.log",
@@ -84,7 +84,7 @@ rule fit_crossover:
         figure=report(
             CROSSOVER_FIGURE,
             caption="../report/fit_crossover.rst",
-            category="4 Model fit",
+            category="04 Model fit",
         ),
     log:
         "logs/fit/fit_crossover.log",

@@ -14,7 +14,7 @@ rule sensitivity_main_effects:
         figure=report(
             SENSITIVITY_FIGURE,
             caption="../report/sensitivity_main_effects.rst",
-            category="5 Sensitivity",
+            category="05 Sensitivity",
         ),
     log:
         "logs/sensitivity/sensitivity_main_effects.log",
@@ -40,7 +40,7 @@ rule sensitivity_model:
         figure=report(
             SENSITIVITY_SWEEPS_FIGURE,
             caption="../report/sensitivity_model_sweeps.rst",
-            category="5 Sensitivity",
+            category="05 Sensitivity",
         ),
     log:
         "logs/sensitivity/sensitivity_model.log",

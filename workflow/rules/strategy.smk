@@ -77,13 +77,19 @@ rule strategy_curves:
         figure=report(
             f"{STRATEGY_DIR}/strategies.png",
             caption="../report/strategy_curves.rst",
-            category="6 Strategies",
+            category="06 Strategies",
             subcategory="{scenario}",
         ),
         convergence=report(
             f"{STRATEGY_DIR}/convergence.png",
             caption="../report/strategy_convergence.rst",
-            category="6 Strategies",
+            category="06 Strategies",
+            subcategory="{scenario}",
+        ),
+        power=report(
+            f"{STRATEGY_DIR}/power.png",
+            caption="../report/strategy_power.rst",
+            category="06 Strategies",
             subcategory="{scenario}",
         ),
     log:
@@ -142,7 +148,7 @@ rule strategy_summary:
         figure=report(
             "results/strategy/scenarios.png",
             caption="../report/strategy_scenarios.rst",
-            category="6 Strategies",
+            category="06 Strategies",
         ),
     log:
         "logs/strategy/summary.log",
