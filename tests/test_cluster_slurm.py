@@ -30,7 +30,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PROFILE = Path("profiles/slurm/config.yaml")
 CLUSTER = ROOT / "tests" / "cluster"
 ACCOUNT, PARTITION = "dmfcflow", "debug"  # what slurm_up.sh registers
-UNGROUPED = {"all", "audit_printed_coefficients"}  # needs no input: runs next to the model
+# The audit needs no input and runs next to the model; the strategy table next to the reports.
+UNGROUPED = {"all", "audit_printed_coefficients", "strategy_summary"}
 # The shipped study through SLURM may take at most this many times the local -c2 run
 # (issue: 648 s against 144 s before grouping and status-check timing).
 MAX_OVERHEAD = float(os.environ.get("DMFCFLOW_CLUSTER_MAX_OVERHEAD", "2.0"))
@@ -151,6 +152,25 @@ def test_readme_does_not_replace_the_profile_resources():
 # --- a real single-node SLURM ----------------------------------------------------------
 
 
+def test_slurm_up_says_why_it_cannot_start(tmp_path):
+    """Without the packages (and without leave to install them) the script exits 77 with
+    the reason, which the cluster test turns into a skip, never a pass."""
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    for tool in ("hostname", "dirname", "uname", "mkdir", "chmod", "cat", "id"):
+        (bin_dir / tool).symlink_to(shutil.which(tool))
+    env = {"PATH": str(bin_dir), "DMFCFLOW_SLURM_DIR": str(tmp_path / "state")}
+    proc = subprocess.run(
+        [shutil.which("bash"), str(CLUSTER / "slurm_up.sh")],
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 77, proc.stderr
+    assert re.search(r"^cannot start: .*missing munged .*sinfo", proc.stderr, re.M), proc.stderr
+    assert not list((tmp_path / "state").glob("run/*.pid"))  # no daemon was started
+
+
 @pytest.fixture(scope="session")
 def slurm_cluster(tmp_path_factory):
     """Start the cluster (idempotent); stop it afterwards if this session started it."""
@@ -158,16 +178,15 @@ def slurm_cluster(tmp_path_factory):
     pid = state / "run" / "slurmctld.pid"
     was_up = pid.is_file() and Path(f"/proc/{pid.read_text().strip()}").exists()
     proc = subprocess.run(
-        [str(CLUSTER / "slurm_up.sh")], capture_output=True, text=True, timeout=900
+        ["bash", str(CLUSTER / "slurm_up.sh")], capture_output=True, text=True, timeout=900
     )
     if proc.returncode == 77:
         reason = [line for line in proc.stderr.splitlines() if line.startswith("cannot start")]
         pytest.skip(f"SLURM: {reason[-1] if reason else proc.stderr[-500:]}")
     assert proc.returncode == 0, f"slurm_up.sh failed:\n{proc.stderr[-3000:]}"
-    os.environ["SLURM_CONF"] = str(state / "etc" / "slurm.conf")
-    yield state
+    yield state  # clients find the configuration through /etc/slurm/slurm.conf
     if not was_up:
-        subprocess.run([str(CLUSTER / "slurm_down.sh")], capture_output=True, timeout=300)
+        subprocess.run(["bash", str(CLUSTER / "slurm_down.sh")], capture_output=True, timeout=300)
 
 
 def _timed(repo: Path, *args: str) -> tuple[float, str]:

@@ -21,6 +21,10 @@ cores: 1
 # plugin waits 10 s longer after each check that finds nothing finished.
 slurm-init-seconds-before-status-checks: 2
 
+# Pick ready jobs greedily: the ILP scheduler would start a solver for every choice, in
+# this Snakemake and again inside every group job.
+scheduler: greedy
+
 default-resources:
   # slurm_account: "my_account"
   # slurm_partition: "my_partition"
@@ -54,8 +58,9 @@ set-resources:
 #   scenario: one scenario's solves, certification, curves, plant check and mechanism;
 #   report:   one scenario's efficiency, summary and report;
 #   aggregate: the campaign summary and report, at the end.
-# A sweep of N scenarios becomes 2 N cluster jobs that run in parallel. The audit of the
-# printed coefficients needs nothing and runs as its own job next to the model group.
+# A sweep of N scenarios becomes 2 N cluster jobs that run in parallel. Two jobs stay on
+# their own: the audit of the printed coefficients needs nothing and runs next to the model
+# group; the strategy table runs once the solves are done, next to the scenario reports.
 groups:
   validate_raw_data: model
   preprocess_degradation: model
@@ -76,12 +81,10 @@ groups:
   analysis_efficiency: report
   scenario_summary: report
   render_scenario_report: report
-  strategy_summary: aggregate
   summary: aggregate
   render_campaign_report: aggregate
 
 # How many disconnected parts of the DAG one group job may hold: the three independent
-# checks in one job, both aggregates in one job; scenarios stay one per job.
+# checks in one job; scenarios stay one per job.
 group-components:
   checks: 3
-  aggregate: 2
