@@ -40,6 +40,12 @@ alive() { # alive NAME: the daemon whose PID is recorded under $STATE/run runs
   [[ -s $pidfile ]] && kill -0 "$(cat "$pidfile")" 2>/dev/null
 }
 
+any_alive() {
+  local d
+  for d in munged mariadbd slurmdbd slurmctld slurmd; do alive "$d" && return 0; done
+  return 1
+}
+
 wait_for() { # wait_for SECONDS DESCRIPTION COMMAND...: retry COMMAND every 0.5 s
   local deadline=$((SECONDS + $1)) what=$2
   shift 2
@@ -227,7 +233,7 @@ main() {
   install_missing
   [[ $EUID -eq 0 ]] || cannot "not root (slurmd must launch jobs as their user)"
   export SLURM_CONF=$STATE/etc/slurm.conf
-  if ! write_configs; then
+  if ! write_configs && any_alive; then
     log "configuration changed: restarting the daemons"
     "$HERE/slurm_down.sh" >&2
   fi
