@@ -111,19 +111,20 @@ rule analysis_response:
         "../scripts/analysis_response.py"
 
 
+# Each analysis only where the data allow it (common.smk STAGE_PLAN): efficiency needs
+# the crossover model (co2_ppm), the mechanism stage a configured plant (the bench), the
+# response analysis the step experiments.
 STAGE_TARGETS["analysis"] = [
     *expand(
         [
-            EFFICIENCY_TABLE,
-            EFFICIENCY_SUMMARY,
-            EFFICIENCY_FIGURE,
-            MECHANISM_TABLE,
-            MECHANISM_PROFILES,
-            MECHANISM_FIGURE,
-            PROFILES_FIGURE,
+            *if_stage("efficiency", [EFFICIENCY_TABLE, EFFICIENCY_SUMMARY, EFFICIENCY_FIGURE]),
+            *if_stage(
+                "plant",
+                [MECHANISM_TABLE, MECHANISM_PROFILES, MECHANISM_FIGURE, PROFILES_FIGURE],
+            ),
         ],
         scenario=SCENARIOS,
     ),
-    *rules.analysis_efficiency_validation.output,
-    *rules.analysis_response.output,
+    *if_stage("efficiency_validation", list(rules.analysis_efficiency_validation.output)),
+    *if_stage("response", list(rules.analysis_response.output)),
 ]

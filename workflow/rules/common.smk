@@ -5,12 +5,31 @@ import shlex
 from importlib.resources import files
 from pathlib import Path
 
+from snakemake.exceptions import WorkflowError
+
 from dmfcflow.config import check_config
+from dmfcflow.data import availability
 
 check_config(config, files=workflow.configfiles)
 
 RAW_DIR = Path(config["raw_dir"])
 RAW_TABLES = ["runs", "polarization", "hfr", "steps", "step_response"]
+# Missing inputs are errors here, before any job runs (naming the config key and what
+# the file is for), so a typo never reruns nothing and leaves old results in place.
+try:
+    availability.check_required(RAW_DIR)
+    availability.check_bench_parameters(config["bench"].get("parameters") or "")
+except availability.MissingInputError as err:
+    raise WorkflowError(str(err)) from None
+# What the data allow (docs/data_contract.md): a stage the data cannot support is left
+# out of the DAG; its sentence goes to the validation marker, summary.json and reports.
+RAW_FACTS = availability.facts(RAW_DIR, config["bench"].get("parameters") or "")
+STAGE_PLAN = availability.plan(
+    RAW_FACTS,
+    validation_purposes=config["fit"]["validation_purposes"],
+    measured_purposes=config["efficiency"]["measured_purposes"],
+    sensitivity_purpose=config["sensitivity"]["purpose"],
+)
 SCENARIOS = list(config["scenarios"])
 ALGORITHMS = list(config["optimisation"]["algorithms"])
 STRATEGY_KINDS = ["regular", "adaptive"]
@@ -104,7 +123,30 @@ def raw_file(name, ext="csv"):
 
 
 def raw_files():
-    return [raw_file(t) for t in RAW_TABLES] + [raw_file("cell", "yaml")]
+    """The raw files of raw_dir: the required ones and the optional ones present."""
+    return [
+        raw_file(t)
+        for t in RAW_TABLES
+        if f"{t}.csv" in availability.REQUIRED_FILES
+        or f"{t}.csv" in RAW_FACTS["optional_files"]
+    ] + [raw_file("cell", "yaml")]
+
+
+def runs_stage(stage):
+    """Whether the data allow ``stage`` (availability.STAGES); else it is not in the DAG."""
+    return STAGE_PLAN[stage] is None
+
+
+def if_stage(stage, paths):
+    """``paths`` (a list, or a dict of named inputs) when ``stage`` runs, else empty."""
+    if runs_stage(stage):
+        return paths
+    return {} if isinstance(paths, dict) else []
+
+
+def optional_raw_file(name):
+    """Named input of an optional raw file, {} when raw_dir lacks it."""
+    return {name: raw_file(name)} if f"{name}.csv" in RAW_FACTS["optional_files"] else {}
 
 
 def strategy_results(strategies=STRATEGY_KINDS, **wildcards):

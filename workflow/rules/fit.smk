@@ -8,7 +8,8 @@ rule fit_model:
     input:
         validated=VALIDATED,
         compensated=COMPENSATED,
-        hfr=raw_file("hfr"),
+        # optional: without it the resistance sub-model is the published k5-k7
+        **optional_raw_file("hfr"),
     output:
         coefficients=FIT_COEFFICIENTS,
         summary=FIT_SUMMARY,
@@ -23,10 +24,16 @@ rule fit_model:
             caption="../report/fit_runs.rst",
             category="4 Model fit",
         ),
-        validation=report(
-            FIT_VALIDATION_FIGURE,
-            caption="../report/fit_validation.rst",
-            category="4 Model fit",
+        # the validation figure, when there are validation runs
+        **if_stage(
+            "validation",
+            {
+                "validation": report(
+                    FIT_VALIDATION_FIGURE,
+                    caption="../report/fit_validation.rst",
+                    category="4 Model fit",
+                )
+            },
         ),
     log:
         "logs/fit/fit_model.log",
@@ -50,6 +57,8 @@ rule fit_model:
         validation_purposes=config["fit"]["validation_purposes"],
         box_grid_points=config["fit"]["box_grid_points"],
         box_j_A_cm2=config["fit"]["box_j_A_cm2"],
+        # why the validation against held-out runs is skipped ("" = it runs)
+        validation_skipped=STAGE_PLAN["validation"] or "",
     script:
         "../scripts/fit_model.py"
 
@@ -121,8 +130,9 @@ rule select_coefficients:
 
 STAGE_TARGETS["fit"] = [
     *rules.fit_model.output,
-    *rules.fit_crossover.output,
+    # the crossover sub-model, when polarization.csv has co2_ppm
+    *if_stage("crossover", list(rules.fit_crossover.output)),
     ACTIVE_COEFFICIENTS,
-    # the model against the bench, when the raw data come from the bench
-    *(rules.fit_bench_comparison.output if bench_truth_file(None) else []),
+    # the model against the bench, when a plant is configured for the data set
+    *if_stage("plant", list(rules.fit_bench_comparison.output)),
 ]

@@ -1,6 +1,23 @@
 # Stage 3: degradation compensation (paper Sec. 2.2). The degradation runs'
 # voltages at fixed current densities are regressed on operating hours (statsmodels
-# OLS); every run is compensated to degradation.reference_time_h.
+# OLS); every run is compensated to degradation.reference_time_h. Without degradation
+# runs the compensation is skipped: the compensated table holds the measured voltages
+# and the summary says so (no regression table, no figure).
+
+DEGRADATION_OUTPUTS = {
+    "summary": DEGRADATION_SUMMARY,
+    "compensated": COMPENSATED,
+}
+if runs_stage("compensation"):
+    DEGRADATION_OUTPUTS = {
+        "fit": DEGRADATION_FIT,
+        **DEGRADATION_OUTPUTS,
+        "figure": report(
+            DEGRADATION_FIGURE,
+            caption="../report/degradation.rst",
+            category="3 Degradation",
+        ),
+    }
 
 
 rule preprocess_degradation:
@@ -11,14 +28,7 @@ rule preprocess_degradation:
         runs=raw_file("runs"),
         polarization=raw_file("polarization"),
     output:
-        fit=DEGRADATION_FIT,
-        summary=DEGRADATION_SUMMARY,
-        compensated=COMPENSATED,
-        figure=report(
-            DEGRADATION_FIGURE,
-            caption="../report/degradation.rst",
-            category="3 Degradation",
-        ),
+        **DEGRADATION_OUTPUTS,
     log:
         "logs/preprocess/preprocess_degradation.log",
     conda:
@@ -28,6 +38,8 @@ rule preprocess_degradation:
         j_A_cm2=config["degradation"]["j_A_cm2"],
         slope_model=config["degradation"]["slope_model"],
         alpha=config["degradation"]["alpha"],
+        # why the compensation is skipped ("" = it runs)
+        skipped=STAGE_PLAN["compensation"] or "",
     script:
         "../scripts/preprocess_degradation.py"
 

@@ -8,9 +8,9 @@ rule scenario_summary:
     input:
         strategies=strategy_results(),
         certification=CERTIFICATION,
-        plant=PLANT_CHECK,
-        efficiency=EFFICIENCY_SUMMARY,
-        mechanism=MECHANISM_TABLE,
+        # each only where the data allow its stage (common.smk STAGE_PLAN)
+        **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
+        **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
     output:
         SCENARIO_SUMMARY,
     log:
@@ -31,15 +31,16 @@ rule summary:
         validated=VALIDATED,
         degradation=DEGRADATION_SUMMARY,
         fit=FIT_SUMMARY,
-        crossover=CROSSOVER_MODEL,
-        sensitivity=SENSITIVITY_PAPER_COMPARISON,
-        response=RESPONSE_TABLE,
+        # each only where the data allow its stage (common.smk STAGE_PLAN)
+        **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
+        **if_stage("main_effects", {"sensitivity": SENSITIVITY_PAPER_COMPARISON}),
+        **if_stage("response", {"response": RESPONSE_TABLE}),
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
         # hashed into summary.json (which bench the plant checks ran on)
-        bench=BENCH_PARAMETERS,
+        **if_stage("plant", {"bench": BENCH_PARAMETERS}),
     output:
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
@@ -50,6 +51,8 @@ rule summary:
     params:
         scenario_names=SCENARIOS,
         coefficients=config["model"]["coefficients"],
+        # every stage the data do not allow, with its sentence
+        skipped=availability.skipped(STAGE_PLAN),
     script:
         "../scripts/reports_summary.py"
 
@@ -61,10 +64,16 @@ rule render_scenario_report:
         certification=CERTIFICATION,
         strategies_figure=STRATEGIES_FIGURE,
         convergence_figure=CONVERGENCE_FIGURE,
-        efficiency_figure=EFFICIENCY_FIGURE,
-        mechanism=MECHANISM_TABLE,
-        mechanism_figure=MECHANISM_FIGURE,
-        profiles_figure=PROFILES_FIGURE,
+        # a skipped stage's inputs are absent: the notebook's default "" says so
+        **if_stage("efficiency", {"efficiency_figure": EFFICIENCY_FIGURE}),
+        **if_stage(
+            "plant",
+            {
+                "mechanism": MECHANISM_TABLE,
+                "mechanism_figure": MECHANISM_FIGURE,
+                "profiles_figure": PROFILES_FIGURE,
+            },
+        ),
     output:
         notebook=SCENARIO_REPORT_NOTEBOOK,
         html=SCENARIO_REPORT,
@@ -90,17 +99,27 @@ rule render_campaign_report:
         comparison=PAPER_COMPARISON,
         paper_points=AUDIT_PAPER_POINTS,
         audit_figure=AUDIT_FIGURE,
-        degradation_fit=DEGRADATION_FIT,
-        degradation_figure=DEGRADATION_FIGURE,
+        # a skipped stage's inputs are absent: the notebook's default "" says so
+        **if_stage(
+            "compensation",
+            {"degradation_fit": DEGRADATION_FIT, "degradation_figure": DEGRADATION_FIGURE},
+        ),
         coefficients=FIT_COEFFICIENTS,
         parity_figure=FIT_PARITY_FIGURE,
-        validation_figure=FIT_VALIDATION_FIGURE,
+        **if_stage("validation", {"validation_figure": FIT_VALIDATION_FIGURE}),
         runs_figure=FIT_RUNS_FIGURE,
-        response_table=SENSITIVITY_RESPONSE_TABLE,
-        anova=SENSITIVITY_ANOVA,
-        main_effects_figure=SENSITIVITY_FIGURE,
-        step_response=RESPONSE_TABLE,
-        step_response_figure=RESPONSE_FIGURE,
+        **if_stage(
+            "main_effects",
+            {
+                "response_table": SENSITIVITY_RESPONSE_TABLE,
+                "anova": SENSITIVITY_ANOVA,
+                "main_effects_figure": SENSITIVITY_FIGURE,
+            },
+        ),
+        **if_stage(
+            "response",
+            {"step_response": RESPONSE_TABLE, "step_response_figure": RESPONSE_FIGURE},
+        ),
         strategy_summary=STRATEGY_SUMMARY,
         scenarios_figure=SCENARIOS_FIGURE,
     output:

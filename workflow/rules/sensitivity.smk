@@ -23,7 +23,8 @@ rule sensitivity_main_effects:
     params:
         purpose=config["sensitivity"]["purpose"],
         j_ref_A_cm2=config["sensitivity"]["j_ref_A_cm2"],
-        levels=config["sensitivity"]["levels"],
+        # optional: inferred from the design runs when not configured
+        levels=config["sensitivity"].get("levels") or {},
         level_tolerance=config["sensitivity"]["level_tolerance"],
         missing_response=config["sensitivity"]["missing_response"],
     script:
@@ -71,7 +72,8 @@ rule sensitivity_paper_comparison:
 
 
 STAGE_TARGETS["sensitivity"] = [
-    *rules.sensitivity_main_effects.output,
+    # the design-data study, when runs.csv has runs of sensitivity.purpose
+    *if_stage("main_effects", list(rules.sensitivity_main_effects.output)),
     *rules.sensitivity_model.output,
-    *rules.sensitivity_paper_comparison.output,
+    *if_stage("main_effects", list(rules.sensitivity_paper_comparison.output)),
 ]

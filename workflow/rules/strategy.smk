@@ -135,7 +135,10 @@ rule strategy_summary:
             algorithm=ALGORITHMS,
         ),
         certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),
-        plant=expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS),
+        # the plant checks, when a plant is configured for the data set
+        **if_stage(
+            "plant", {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)}
+        ),
         curves=expand(f"{STRATEGY_DIR}/curves.csv", scenario=SCENARIOS),
     output:
         summary="results/strategy/summary.csv",
@@ -159,7 +162,11 @@ STAGE_TARGETS["strategy"] = [
     *expand(
         f"{STRATEGY_DIR}/{{name}}",
         scenario=SCENARIOS,
-        name=["certification.json", "curves.csv", "plant_check.csv"],
+        name=[
+            "certification.json",
+            "curves.csv",
+            *if_stage("plant", ["plant_check.csv"]),
+        ],
     ),
     "results/strategy/summary.csv",
 ]

@@ -24,6 +24,8 @@ rule validate_raw_data:
             "reference_time_h": config["degradation"]["reference_time_h"],
             "allow_extrapolation": config["allow_extrapolation"],
         },
+        # the stages the data allow (decided at parse time in common.smk)
+        stage_plan=STAGE_PLAN,
     script:
         "../scripts/validate_raw.py"
 

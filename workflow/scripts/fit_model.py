@@ -22,7 +22,8 @@ def main(snakemake):
         raise DmfcflowError(f"{snakemake.input.compensated}: missing column(s) {missing}")
     result = idf.identify(
         comp,
-        read_table(snakemake.input.hfr, "hfr"),
+        # optional: without hfr.csv the resistance sub-model is the published k5-k7
+        read_table(snakemake.input.hfr, "hfr") if "hfr" in snakemake.input.keys() else None,
         load_parameter_set(p.published_set),
         train_purposes=p.train_purposes,
         validation_purposes=p.validation_purposes,
@@ -40,17 +41,20 @@ def main(snakemake):
         max_points_per_run=p.max_points_per_run,
     )
     val = result.validation
-    if val.empty:
+    summary, table = result.summary, result.residuals
+    if p.validation_skipped:  # no validation runs (common.smk STAGE_PLAN)
+        summary["validation"] = {"skipped": p.validation_skipped}
+        log.info("%s", p.validation_skipped)
+    elif val.empty:
         raise DmfcflowError(
             f"config fit.validation_purposes = {list(p.validation_purposes)}: no such runs"
         )
-    summary, table = result.summary, result.residuals
     cv = summary["cross_validation"]
     log.info(
-        "RMSE train %.2f mV, CV %.2f mV, validation %.2f mV; fit %.1f s (%.1f s with CV)",
+        "RMSE train %.2f mV, CV %.2f mV, validation %s mV; fit %.1f s (%.1f s with CV)",
         1e3 * summary["rmse_V"]["training"],
         1e3 * cv["rmse_V"],
-        1e3 * summary["rmse_V"]["validation"],
+        f"{1e3 * summary['rmse_V']['validation']:.2f}" if not val.empty else "(none)",
         result.fit_seconds,
         result.total_seconds,
     )
@@ -59,7 +63,8 @@ def main(snakemake):
     write_csv(table, snakemake.output.residuals)
     savefig(idf.plot_parity(table), snakemake.output.parity)
     savefig(idf.plot_runs(result.train, result.params), snakemake.output.runs)
-    savefig(idf.plot_validation(val, result.params), snakemake.output.validation)
+    if "validation" in snakemake.output.keys():
+        savefig(idf.plot_validation(val, result.params), snakemake.output.validation)
 
 
 run(snakemake, main)

@@ -10,6 +10,7 @@ from dmfcflow.data.degradation import (
     degradation_run_ids,
     fit_degradation,
     plot_degradation,
+    uncompensated,
 )
 from dmfcflow.data.rawdata import read_table
 from dmfcflow.report.plotting import savefig
@@ -22,6 +23,12 @@ def main(snakemake):
     p = snakemake.params
     runs = read_table(snakemake.input.runs, "runs")
     polarization = read_table(snakemake.input.polarization, "polarization")
+    if p.skipped:  # no degradation runs (decided at parse time, common.smk STAGE_PLAN)
+        table, summary = uncompensated(polarization, runs, p.skipped)
+        log.info("%s", p.skipped)
+        write_json(summary | {"reference_time_h": p.reference_time_h}, snakemake.output.summary)
+        write_csv(table, snakemake.output.compensated)
+        return
     run_ids = degradation_run_ids(runs)
     readings = curve_readings(polarization, run_ids, p.j_A_cm2)
     fit = fit_degradation(readings, alpha=p.alpha, slope_model=p.slope_model)

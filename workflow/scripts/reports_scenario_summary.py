@@ -11,9 +11,10 @@ def main(snakemake):
         snakemake.params.scenario,
         strategies=list(inp.strategies),
         certification=inp.certification,
-        plant=inp.plant,
-        efficiency=inp.efficiency,
-        mechanism=inp.mechanism,
+        # absent when their stage is skipped (common.smk STAGE_PLAN)
+        plant=inp.get("plant"),
+        efficiency=inp.get("efficiency"),
+        mechanism=inp.get("mechanism"),
     )
     block["model_coefficients"] = snakemake.params.coefficients
     write_json(block, snakemake.output[0])

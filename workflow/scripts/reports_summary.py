@@ -19,12 +19,14 @@ def main(snakemake):
         validated=inp.validated,
         degradation=inp.degradation,
         fit=inp.fit,
-        crossover=inp.crossover,
-        sensitivity=inp.sensitivity,
-        response=inp.response,
+        # absent when their stage is skipped (common.smk STAGE_PLAN)
+        crossover=inp.get("crossover"),
+        sensitivity=inp.get("sensitivity"),
+        response=inp.get("response"),
         coefficients=snakemake.params.coefficients,
         bench_truth=truth,
-        bench_parameters=inp.bench,
+        bench_parameters=inp.get("bench"),
+        skipped=snakemake.params.skipped,
     )
     check_summary(json.loads(json.dumps(summary, default=float)), inp.schema)
     write_json(summary, snakemake.output.summary)

@@ -3,7 +3,7 @@
 import logging
 
 from dmfcflow.config import check_config_against_data
-from dmfcflow.data.raw_summary import format_summary, summarize
+from dmfcflow.data.raw_summary import availability, format_summary, summarize
 from dmfcflow.data.rawdata import load_raw
 from dmfcflow.workflow_support import run, write_json
 
@@ -16,6 +16,9 @@ def main(snakemake):
     if checks is not None:  # config values only the data can bound (and flags)
         summary["config_checks"] = check_config_against_data(raw, **checks)
         summary["warnings"] += summary["config_checks"]["warnings"]
+    stage_plan = getattr(snakemake.params, "stage_plan", None)
+    if stage_plan is not None:  # what the data allow (decided at parse time, common.smk)
+        summary["available"] = availability(stage_plan)
     logging.getLogger("dmfcflow.validate").info("%s", format_summary(summary))
     write_json(summary, snakemake.output[0])
 

@@ -240,10 +240,17 @@ def fit_degradation(
     )
 
 
+class _NoTrend:
+    """A zero degradation slope (V/h): :func:`compensate` then keeps the measured voltages."""
+
+    def slope_V_h(self, j_A_cm2):
+        return np.zeros_like(np.asarray(j_A_cm2, dtype=float))
+
+
 def compensate(
     polarization: pd.DataFrame,
     runs: pd.DataFrame,
-    fit: DegradationFit,
+    fit: DegradationFit | _NoTrend,
     reference_time_h: float = 0.0,
 ) -> pd.DataFrame:
     """The polarization table with run metadata and ``V_comp_V`` at ``reference_time_h``.
@@ -268,6 +275,20 @@ def compensate(
     columns = list(COMPENSATED_COLUMNS) + (["co2_ppm"] if "co2_ppm" in table.columns else [])
     table = table[columns].sort_values(["seq", "run_id", "j_A_cm2"], kind="mergesort")
     return table.reset_index(drop=True)
+
+
+def uncompensated(polarization: pd.DataFrame, runs: pd.DataFrame, reason: str):
+    """Compensation skipped (no degradation runs): the :func:`compensate` table with
+    ``V_comp_V = V_V``, and the degradation summary that says so (``reason``)."""
+    table = compensate(polarization, runs, _NoTrend(), 0.0)
+    summary = {
+        "compensation": "skipped",
+        "reason": reason,
+        "degradation_runs": [],
+        "degradation_rate_V_h": None,
+        "max_abs_compensation_V": 0.0,
+    }
+    return table, summary
 
 
 def degradation_run_ids(runs: pd.DataFrame, purpose: str = "degradation") -> list[str]:

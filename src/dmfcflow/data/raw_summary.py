@@ -16,9 +16,9 @@ from dmfcflow.data.rawdata import (
     FACTORS,
     PHYSICAL_LIMITS,
     PURPOSES,
-    RAW_FILES,
     TABLES,
     RawData,
+    present_files,
 )
 
 
@@ -85,7 +85,7 @@ def summarize(raw: RawData) -> dict:
         return [float(frame[col].min()), float(frame[col].max())]
 
     files = {}
-    for name in RAW_FILES:
+    for name in present_files(raw.raw_dir):
         entry = {"sha256": file_sha256(raw.raw_dir / name)}
         stem = name.rsplit(".", 1)[0]
         if stem in TABLES:
@@ -125,6 +125,15 @@ def summarize(raw: RawData) -> dict:
         "cell": _plain(raw.cell),
         "limits": {name: limit_row(name) for name in PHYSICAL_LIMITS},
         "warnings": warnings,
+    }
+
+
+def availability(stage_plan: dict) -> dict:
+    """The marker's ``available`` record: per stage whether the data allow it, and the
+    sentence of every skipped one (:func:`dmfcflow.data.availability.plan`)."""
+    return {
+        "stages": {stage: why is None for stage, why in stage_plan.items()},
+        "skipped": {stage: why for stage, why in stage_plan.items() if why is not None},
     }
 
 

@@ -161,6 +161,9 @@ CELL_FILE = "cell.yaml"
 CELL_REQUIRED = ("active_area_cm2",)
 CELL_RECOMMENDED = ("membrane", "flow_field", "source")
 RAW_FILES: tuple[str, ...] = (*(t.filename for t in TABLES.values()), CELL_FILE)
+#: Tables a folder may lack (docs/data_contract.md): what they enable is then skipped
+#: (:mod:`dmfcflow.data.availability`); steps and step_response go together.
+OPTIONAL_TABLES: tuple[str, ...] = ("hfr", "steps", "step_response")
 
 
 @dataclass
@@ -630,6 +633,9 @@ def load_raw(raw_dir: str | Path) -> RawData:
         )
     parsed: dict[str, tuple[pd.DataFrame, np.ndarray, np.ndarray] | None] = {}
     for name, spec in TABLES.items():
+        if name in OPTIONAL_TABLES and not (raw_dir / spec.filename).exists():
+            parsed[name] = _absent(spec)
+            continue
         table = _read_table(raw_dir / spec.filename, spec, out)
         if table is None:
             parsed[name] = None
@@ -653,6 +659,7 @@ def load_raw(raw_dir: str | Path) -> RawData:
             out,
         )
     steps, resp = parsed["steps"], parsed["step_response"]
+    _check_step_pair(raw_dir, out)
     if steps is not None or resp is not None:
         _check_steps(
             None if steps is None else steps[0],
@@ -679,6 +686,30 @@ def load_raw(raw_dir: str | Path) -> RawData:
         raw_dir=raw_dir,
         warnings=warnings,
     )
+
+
+def _absent(spec: TableSpec) -> tuple[pd.DataFrame, np.ndarray, np.ndarray]:
+    """An optional table the folder lacks: no rows, its required columns."""
+    frame = pd.DataFrame({c: pd.Series(dtype=object if c in spec.text else float)
+                          for c in spec.required})
+    return frame, np.zeros(0, dtype=int), np.zeros(0, dtype=bool)
+
+
+def _check_step_pair(raw_dir: Path, out: _Collector) -> None:
+    """steps.csv and step_response.csv are optional together, not one without the other."""
+    present = [(raw_dir / TABLES[n].filename).exists() for n in ("steps", "step_response")]
+    if present[0] != present[1]:
+        have, lack = ("steps", "step_response") if present[0] else ("step_response", "steps")
+        out.add(
+            TABLES[lack].filename,
+            f"file not found in {raw_dir}, but {TABLES[have].filename} is there; the step "
+            "experiments need both files (or neither: the response analysis is then skipped)",
+        )
+
+
+def present_files(raw_dir: str | Path) -> list[str]:
+    """The raw files of :data:`RAW_FILES` that ``raw_dir`` holds."""
+    return [name for name in RAW_FILES if (Path(raw_dir) / name).exists()]
 
 
 def read_table(path: str | Path, table: str) -> pd.DataFrame | dict:

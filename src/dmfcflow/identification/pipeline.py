@@ -11,7 +11,7 @@ import pandas as pd
 from dmfcflow.identification.binning import bin_curves
 from dmfcflow.identification.box import box_check
 from dmfcflow.identification.result import FitResult, IdentificationError, IdentificationResult
-from dmfcflow.identification.stages import fit_staged
+from dmfcflow.identification.stages import constant_factors, fit_staged
 from dmfcflow.identification.validation import (
     cross_validate,
     per_run_rmse,
@@ -25,7 +25,7 @@ ROLES = ("train", "validation", "held_out")
 
 def identify(
     comp: pd.DataFrame,
-    hfr: pd.DataFrame,
+    hfr: pd.DataFrame | None,
     published: ModelParameters,
     *,
     train_purposes,
@@ -45,7 +45,8 @@ def identify(
 ) -> IdentificationResult:
     """Staged fit on the training runs, CV, residuals of every run and the box check.
 
-    ``comp`` is the compensated polarization table, ``hfr`` the resistance readings,
+    ``comp`` is the compensated polarization table, ``hfr`` the resistance readings
+    (None: the published k5-k7, :mod:`dmfcflow.identification.stages`),
     ``published`` the parameter set that supplies the held-fixed values and the first
     start; ``V_th_V`` in V, ``bounds`` the decision box, ``box_j_A_cm2`` in A/cm2. Runs of
     more than ``max_points_per_run`` points are binned onto a current grid first
@@ -57,6 +58,7 @@ def identify(
         raise IdentificationError(
             f"config fit.train_purposes = {list(train_purposes)}: no such runs in runs.csv"
         )
+    fixed = constant_factors(train)  # held in every fold too, so CV fits the same model
     t0 = time.perf_counter()
     fit = fit_staged(
         train,
@@ -68,6 +70,7 @@ def identify(
         max_nfev=max_nfev,
         n_screened=n_screened,
         n_screen=n_screen,
+        fixed_factors=fixed,
     )
     t_fit = time.perf_counter() - t0
     cv_pred, cv = cross_validate(
@@ -80,11 +83,13 @@ def identify(
         n_starts=cv_n_starts,
         max_nfev=max_nfev,
         warm_start=fit.closed.theta,
+        fixed_factors=fixed,
     )
     t_total = time.perf_counter() - t0
     table = residual_table(comp, train, fit.params, cv_pred, train_purposes, validation_purposes)
     box = box_check(fit.params, bounds, box_j_A_cm2, box_grid_points)
     summary = fit_summary(fit, table, cv, box, published.name) | {"binning": binning}
+    summary |= identifiability(fit)
     return IdentificationResult(
         fit=fit,
         residuals=table,
@@ -93,6 +98,20 @@ def identify(
         fit_seconds=t_fit,
         total_seconds=t_total,
     )
+
+
+def identifiability(fit: FitResult) -> dict:
+    """Per stage its rank and parameter count, the constant factors held, and the
+    fallbacks used (``fallbacks`` only when one is; docs/data_contract.md)."""
+    ranks = {
+        name: {"rank": s.info.get("rank"), "n_parameters": s.info.get("n_parameters")}
+        for name, s in fit.stages.items()
+    }
+    out = {"stage_ranks": ranks, "constant_factors": list(fit.info.get("constant_factors", []))}
+    fallbacks = {n: s.info["fallback"] for n, s in fit.stages.items() if "fallback" in s.info}
+    if fallbacks:
+        out["fallbacks"] = fallbacks
+    return out
 
 
 def _warnings(fit: FitResult, n_nan: dict[str, int], cv: dict) -> list[str]:

@@ -11,11 +11,28 @@ OLS on the j = 0 points. Only ``V_th + k4`` is identifiable: V_th is held at con
 Stage 3, closed circuit (k8-k24) with stages 1-2 fixed, by nonlinear least squares on
 the compensated I-V curves in the identifiable parametrisation of
 :mod:`dmfcflow.identification.varpro`.
+
+Data that cannot support a stage (docs/data_contract.md, "Required and optional"):
+
+* no ``hfr.csv``: k5-k7 are the published values (status ``published``). Fitting R(T)
+  jointly with the closed circuit was rejected: at j > 0 the ohmic term ``R j`` is
+  nearly collinear with the ``k17 j ln j`` and ``k8 j^2`` terms, so a polarization-only
+  fit cannot tell membrane resistance from activation losses; the high-frequency
+  resistance is the only direct measurement of it.
+* no j = 0 point: k1-k4 are the published values (a reduced model). At j > 0 the
+  closed-circuit offset ``g(T, C_M)`` is as flexible in T as ``k4 + k1 T``, so it
+  absorbs the difference to the cell's own open-circuit voltage; only the predicted
+  V at j = 0 itself rests on the published terms.
+* a factor constant in the training data (:func:`constant_factors`): its terms cannot
+  be identified; they are held at the published values (at the constant value the
+  fitted offsets absorb them exactly), and every stage reports its rank.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -26,7 +43,7 @@ from dmfcflow.identification.result import (
     StageResult,
     coefficient_table,
 )
-from dmfcflow.identification.uncertainty import closed_circuit_uncertainty
+from dmfcflow.identification.uncertainty import closed_circuit_uncertainty, full_jacobian
 from dmfcflow.identification.varpro import (
     LINEAR_NAMES,
     NONLINEAR_BOUNDS,
@@ -38,12 +55,42 @@ from dmfcflow.identification.varpro import (
     from_k,
     random_starts,
     screened_starts,
+    to_k,
 )
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.model.semi_empirical import area_specific_resistance, open_circuit_voltage
 
 POINT_COLUMNS = ("run_id", *OPERATING_POINT, "j_A_cm2")
+#: Open-circuit terms per factor (regressor column of open_circuit_design) that a
+#: constant factor makes collinear with the intercept k4.
+OPEN_CIRCUIT_TERMS = {"T_K": "k1", "C_M_mol_L": "k2", "F_A_sccm": "k3"}
+OPEN_CIRCUIT_NAMES = ("k4", "k1", "k2", "k3")
+
+
+def constant_factors(points: pd.DataFrame) -> list[str]:
+    """The factors of OPERATING_POINT that take one value in ``points`` (rel. 1e-9)."""
+    out = []
+    for f in OPERATING_POINT:
+        v = points[f].to_numpy(float)
+        if len(v) and np.ptp(v) <= 1e-9 * max(np.abs(v).max(), 1.0):
+            out.append(f)
+    return out
+
+
+def published_stage(name: str, published: ModelParameters, names, reason: str, **extra):
+    """A stage the data cannot support: ``names`` at their published values, marked."""
+    return StageResult(
+        name=name,
+        values={n: float(published[n]) for n in names} | extra,
+        std_errors={n: float("nan") for n in (*names, *extra)},
+        status={n: "published" for n in names} | {n: "fixed" for n in extra},
+        rmse=float("nan"),
+        rmse_unit="V" if name == "open_circuit" else "ohm cm2",
+        n_points=0,
+        info={"fallback": reason, "rank": 0, "n_parameters": 0},
+        warnings=[f"{name.replace('_', ' ')}: {reason}"],
+    )
 
 
 def fit_resistance(hfr: pd.DataFrame, k7_fixed: float) -> StageResult:
@@ -78,6 +125,8 @@ def fit_resistance(hfr: pd.DataFrame, k7_fixed: float) -> StageResult:
             "ln_k5_plus_k7": b0,
             "ln_k5_plus_k7_se": float(res.bse[0]),
             "r_squared_log": float(res.rsquared),
+            "rank": int(np.linalg.matrix_rank(np.column_stack([np.ones_like(T), 1.0 / T]))),
+            "n_parameters": 2,
         },
         warnings=[
             "resistance: k5 and k7 enter only as k5*exp(k7); k7 is held at its published "
@@ -92,39 +141,71 @@ def open_circuit_design(T_K, C_M_mol_L, F_A_sccm) -> np.ndarray:
     return np.column_stack([np.ones_like(T), T, T * np.log(C_M_mol_L), T * np.log(F_A_sccm)])
 
 
-def fit_open_circuit(ocv: pd.DataFrame, V_th_V: float, voltage_column="V_comp_V") -> StageResult:
-    """OLS of ``V_oc - V_th`` on ``[1, T, T ln C_M, T ln F_A]`` (statsmodels)."""
+def fit_open_circuit(
+    ocv: pd.DataFrame,
+    V_th_V: float,
+    voltage_column="V_comp_V",
+    published: ModelParameters | None = None,
+    fixed_factors=(),
+) -> StageResult:
+    """OLS of ``V_oc - V_th`` on ``[1, T, T ln C_M, T ln F_A]`` (statsmodels).
+
+    The term of each factor in ``fixed_factors`` (constant in the data) is held at its
+    ``published`` value and dropped from the regression.
+    """
     import statsmodels.api as sm  # lazy: 1.7 s of import for jobs that only plot
 
     for col in ("T_K", "C_M_mol_L", "F_A_sccm", voltage_column):
         if col not in ocv.columns:
             raise IdentificationError(f"open-circuit points: missing column {col!r}")
     X = open_circuit_design(ocv["T_K"], ocv["C_M_mol_L"], ocv["F_A_sccm"])
-    if len(X) < 5 or np.linalg.matrix_rank(X) < 4:
-        raise IdentificationError(
-            f"open circuit: need >= 5 j = 0 points spanning T, C_M and F_A, got {len(X)} "
-            f"(rank {np.linalg.matrix_rank(X) if len(X) else 0} of 4)"
-        )
     y = ocv[voltage_column].to_numpy(float) - V_th_V
+    fixed = [OPEN_CIRCUIT_TERMS[f] for f in OPEN_CIRCUIT_TERMS if f in fixed_factors]
+    free = [i for i, n in enumerate(OPEN_CIRCUIT_NAMES) if n not in fixed]
+    for n in fixed:
+        y = y - X[:, OPEN_CIRCUIT_NAMES.index(n)] * published[n]
+    if fixed:
+        X = X[:, free]
+    rank = int(np.linalg.matrix_rank(X)) if len(X) else 0
+    if len(X) < len(free) + 1 or rank < len(free):
+        raise IdentificationError(
+            f"open circuit: need >= {len(free) + 1} j = 0 points spanning the varying "
+            f"factors, got {len(X)} (rank {rank} of {len(free)})"
+        )
     res = sm.OLS(y, X).fit()
-    names = ("k4", "k1", "k2", "k3")
+    names = [OPEN_CIRCUIT_NAMES[i] for i in free]
     values = {n: float(v) for n, v in zip(names, res.params)}
     ses = {n: float(v) for n, v in zip(names, res.bse)}
+    values |= {n: float(published[n]) for n in fixed}
+    ses |= {n: float("nan") for n in fixed}
     values["V_th_V"], ses["V_th_V"] = float(V_th_V), float("nan")
-    status = {n: "fitted" for n in names} | {"V_th_V": "fixed"}
+    status = {n: "fitted" for n in names} | {n: "fixed" for n in fixed} | {"V_th_V": "fixed"}
+    warnings = [
+        "open circuit: V_th and k4 enter only as V_th + k4; V_th is held at "
+        f"model.V_th_V = {V_th_V:g} V"
+    ]
+    if fixed:
+        warnings.append(
+            f"open circuit: {', '.join(fixed)} held at the published values (their factors "
+            f"{', '.join(f for f in OPEN_CIRCUIT_TERMS if f in fixed_factors)} are constant "
+            "in the data)"
+        )
     return StageResult(
         name="open_circuit",
-        values=values,
-        std_errors=ses,
-        status=status,
+        values={n: values[n] for n in (*OPEN_CIRCUIT_NAMES, "V_th_V")},
+        std_errors={n: ses[n] for n in (*OPEN_CIRCUIT_NAMES, "V_th_V")},
+        status={n: status[n] for n in (*OPEN_CIRCUIT_NAMES, "V_th_V")},
         rmse=float(np.sqrt(np.mean(res.resid**2))),
         rmse_unit="V",
         n_points=len(y),
-        info={"r_squared": float(res.rsquared), "V_th_plus_k4_V": float(V_th_V + values["k4"])},
-        warnings=[
-            "open circuit: V_th and k4 enter only as V_th + k4; V_th is held at "
-            f"model.V_th_V = {V_th_V:g} V"
-        ],
+        info={
+            "r_squared": float(res.rsquared),
+            "V_th_plus_k4_V": float(V_th_V + values["k4"]),
+            "rank": rank,
+            "n_parameters": len(free),
+            "fixed": fixed,
+        },
+        warnings=warnings,
     )
 
 
@@ -151,14 +232,16 @@ def closed_circuit_data(
     )
 
 
-def closed_circuit_warnings(cc: ClosedCircuitResult) -> list[str]:
-    """Warnings on the best solution: parameters on a bound, too few starts reaching it."""
+def closed_circuit_warnings(cc: ClosedCircuitResult, held=()) -> list[str]:
+    """Warnings on the best solution: parameters on a bound (but the ``held`` ones),
+    too few starts reaching it."""
     warnings = []
     span = NONLINEAR_BOUNDS[1] - NONLINEAR_BOUNDS[0]
     on_bound = [
         name
         for name, value, low, high in zip(NONLINEAR_NAMES, cc.theta, *NONLINEAR_BOUNDS)
         if min(value - low, high - value) < 1e-6 * span[NONLINEAR_NAMES.index(name)]
+        and name not in held
     ]
     if on_bound:
         warnings.append(
@@ -175,14 +258,18 @@ def closed_circuit_warnings(cc: ClosedCircuitResult) -> list[str]:
 
 
 def closed_circuit_stage(
-    cc: ClosedCircuitResult, residuals: np.ndarray, std_errors: dict[str, float]
+    cc: ClosedCircuitResult,
+    residuals: np.ndarray,
+    std_errors: dict[str, float],
+    hold: ClosedCircuitHold | None = None,
 ) -> StageResult:
     """The closed-circuit StageResult (residuals in V) with its start records."""
+    held = set(hold.k_names) if hold else set()
     return StageResult(
         name="closed_circuit",
         values=cc.values,
-        std_errors=std_errors,
-        status={k: "fitted" for k in cc.values},
+        std_errors={k: float("nan") if k in held else v for k, v in std_errors.items()},
+        status={k: "fixed" if k in held else "fitted" for k in cc.values},
         rmse=float(np.sqrt(np.mean(residuals**2))),
         rmse_unit="V",
         n_points=len(residuals),
@@ -194,13 +281,106 @@ def closed_circuit_stage(
             "fitted_parametrisation": dict(
                 zip(LINEAR_NAMES + NONLINEAR_NAMES, np.concatenate([cc.beta, cc.theta]))
             ),
-        },
+        }
+        | (hold.info() if hold else {}),
     )
+
+
+#: Closed-circuit terms a constant factor leaves unidentifiable: (linear columns of
+#: LINEAR_NAMES, nonlinear NONLINEAR_NAMES, the k's they fix).
+CLOSED_CIRCUIT_TERMS = {
+    "T_K": (("a_T", "g_T"), ("k16",), ("k9", "k16", "k18")),
+    "C_M_mol_L": (("a_C2", "a_C", "g_C2", "g_C"), (), ("k10", "k11", "k19", "k20")),
+    "F_M_ccm": (("k24",), (), ("k24",)),
+    "F_A_sccm": ((), ("nu",), ("k22",)),
+}
+
+
+@dataclass
+class ClosedCircuitHold:
+    """The closed-circuit terms held at the published values for constant factors.
+
+    At the constant value ``at`` of each factor the held T and C_M terms are exactly
+    absorbed by the fitted offsets a_0, g_0 (:meth:`restore` moves them back); the F_M
+    term ``-k24 j^2 ln F_M`` is subtracted from the data; nu and k16 are pinned.
+    """
+
+    factors: tuple[str, ...]
+    at: dict[str, float]
+    beta_pub: np.ndarray
+    theta_pub: np.ndarray
+
+    @property
+    def linear(self) -> list[str]:
+        return [n for f in self.factors for n in CLOSED_CIRCUIT_TERMS[f][0]]
+
+    @property
+    def nonlinear(self) -> list[str]:
+        return [n for f in self.factors for n in CLOSED_CIRCUIT_TERMS[f][1]]
+
+    @property
+    def k_names(self) -> list[str]:
+        return [n for f in self.factors for n in CLOSED_CIRCUIT_TERMS[f][2]]
+
+    def data(self, X: ClosedCircuitData) -> ClosedCircuitData:
+        """``X`` with the held columns zeroed and the fixed F_M term taken out of y."""
+        cols = tuple(LINEAR_NAMES.index(n) for n in self.linear)
+        y = X.y
+        if "F_M_ccm" in self.factors:
+            y = y + X.j**2 * X.lnFM * self.beta_pub[LINEAR_NAMES.index("k24")]
+        return dataclasses.replace(X, y=y, zero_columns=cols)
+
+    def bounds(self):
+        """NONLINEAR_BOUNDS with the held nonlinear parameters pinned."""
+        lo, hi = (b.copy() for b in NONLINEAR_BOUNDS)
+        for n in self.nonlinear:
+            i = NONLINEAR_NAMES.index(n)
+            eps = 1e-9 * max(1.0, abs(self.theta_pub[i]))
+            lo[i], hi[i] = self.theta_pub[i] - eps, self.theta_pub[i] + eps
+        return lo, hi
+
+    def restore(self, cc: ClosedCircuitResult) -> ClosedCircuitResult:
+        """``cc`` with the held coefficients at the published values (same predictions)."""
+        beta, theta, pub = cc.beta.copy(), cc.theta.copy(), self.beta_pub
+        for base in (0, 4):  # the Tafel-slope block a_*, then the offset block g_*
+            if "C_M_mol_L" in self.factors:
+                c = self.at["C_M_mol_L"]
+                beta[base + 1], beta[base + 2] = pub[base + 1], pub[base + 2]
+                beta[base + 3] -= pub[base + 1] * c * c + pub[base + 2] * c
+            if "T_K" in self.factors:
+                beta[base] = pub[base]
+                beta[base + 3] -= pub[base] * self.at["T_K"]
+        if "F_M_ccm" in self.factors:
+            beta[10] = pub[10]
+        for n in self.nonlinear:
+            theta[NONLINEAR_NAMES.index(n)] = self.theta_pub[NONLINEAR_NAMES.index(n)]
+        values = to_k(theta, beta, cc.d)
+        return dataclasses.replace(cc, beta=beta, theta=theta, values=values)
+
+    def info(self) -> dict:
+        return {"held_constant_factors": {f: self.at[f] for f in self.factors}}
+
+
+def closed_circuit_hold(points, published: ModelParameters, factors) -> ClosedCircuitHold | None:
+    """The hold for the constant ``factors`` of ``points``, or None when all vary."""
+    factors = tuple(f for f in OPERATING_POINT if f in factors)
+    if not factors:
+        return None
+    theta, beta, _ = from_k(published)
+    at = {f: float(points[f].iloc[0]) for f in factors}
+    return ClosedCircuitHold(factors, at, beta, theta)
+
+
+def stage_rank(J: np.ndarray) -> int:
+    """Numerical rank of a Jacobian with unit-norm columns (zero columns excluded)."""
+    norms = np.linalg.norm(J, axis=0)
+    keep = norms > 0
+    return int(np.linalg.matrix_rank(J[:, keep] / norms[keep])) if keep.any() else 0
 
 
 def fit_staged(
     points: pd.DataFrame,
-    hfr: pd.DataFrame,
+    hfr: pd.DataFrame | None,
     published: ModelParameters,
     V_th_V: float = 1.21,
     n_starts: int = 8,
@@ -211,46 +391,63 @@ def fit_staged(
     uncertainty: bool = True,
     n_screened: int = 0,
     n_screen: int = 0,
+    fixed_factors=None,
 ) -> FitResult:
     """The three stages on training ``points`` (j = 0 rows are the OCV points).
 
-    ``published`` supplies k7 and k13 - k23 (held fixed) and the published start; the
-    other starts are ``extra_starts``, ``n_starts`` seeded uniform ones and the
-    ``n_screened`` best of ``n_screen`` uniform candidates. ``V_th_V`` in V.
+    ``published`` supplies k7 and k13 - k23 (held fixed), the published start and the
+    fallbacks (no ``hfr``: k5-k7; no j = 0 point: k1-k4; the terms of the
+    ``fixed_factors``, default :func:`constant_factors` of ``points``); the other starts
+    are ``extra_starts``, ``n_starts`` seeded uniform ones and the ``n_screened`` best of
+    ``n_screen`` uniform candidates. ``V_th_V`` in V.
     """
     check_points(points, voltage_column, "training points")
     t0 = time.perf_counter()
-    res = fit_resistance(hfr, published["k7"])
-    oc = fit_open_circuit(points[points["j_A_cm2"] == 0], V_th_V, voltage_column)
+    fixed = constant_factors(points) if fixed_factors is None else list(fixed_factors)
+    res, oc = _linear_stages(points, hfr, published, V_th_V, voltage_column, fixed)
     partial = published.replace(**res.values, **oc.values)
     cc_frame, X = closed_circuit_data(points, partial, voltage_column)
+    hold = closed_circuit_hold(cc_frame, published, fixed)
+    Xf = hold.data(X) if hold else X
     theta0, _, d = from_k(published)
     starts = [theta0, *(extra_starts or []), *random_starts(n_starts, seed)]
-    starts += screened_starts(n_screened, n_screen, seed + 7919, X, d)
-    cc = fit_closed_circuit_arrays(X, d, starts, max_nfev=max_nfev)
+    starts += screened_starts(n_screened, n_screen, seed + 7919, Xf, d)
+    bounds = hold.bounds() if hold else None
+    cc = fit_closed_circuit_arrays(Xf, d, starts, max_nfev=max_nfev, bounds=bounds)
+    r_cc = -(Xf.y - (design_matrix(cc.theta, d, Xf)[0] @ cc.beta))
+    fitted = cc
+    if hold:
+        cc = hold.restore(cc)
     params = partial.replace(name="fitted", **cc.values)
     params = ModelParameters(
         params.k, params.V_th_V, "fitted", "identified by dmfcflow.identification.fit_staged"
     )
-    r_cc = -(X.y - (design_matrix(cc.theta, d, X)[0] @ cc.beta))
     info: dict = {"fit_time_s": None, "n_closed_circuit_points": len(r_cc)}
     cc_se = {k: float("nan") for k in cc.values}
+    cc_rank = {}
     if uncertainty:
-        cc_se, more = closed_circuit_uncertainty(cc, X, r_cc, params, cc_frame)
+        cc_se, more = closed_circuit_uncertainty(fitted, Xf, r_cc, params, cc_frame)
         info |= more
+        held = len(hold.linear) + len(hold.nonlinear) if hold else 0
+        J = full_jacobian(fitted.theta, fitted.beta, d, Xf)
+        cc_rank = {"rank": stage_rank(J), "n_parameters": J.shape[1] - held}
     warnings = res.warnings + oc.warnings
     warnings.append(
         "closed circuit: the anode prefactor scale (k9..k12 against k13 - k23, k14, k22) is "
         "practically unidentifiable; k13 - k23 is held at its published value "
         f"{d:.6g} (k13 follows from the fitted k23)"
     )
-    warnings += closed_circuit_warnings(cc)
-    stages = {
-        "resistance": res,
-        "open_circuit": oc,
-        "closed_circuit": closed_circuit_stage(cc, r_cc, cc_se),
-    }
+    if hold:
+        warnings.append(
+            f"closed circuit: {', '.join(hold.k_names)} held at the published values (the "
+            f"data do not vary {', '.join(hold.factors)})"
+        )
+    warnings += closed_circuit_warnings(cc, hold.nonlinear if hold else ())
+    cc_stage = closed_circuit_stage(cc, r_cc, cc_se, hold)
+    cc_stage.info |= cc_rank
+    stages = {"resistance": res, "open_circuit": oc, "closed_circuit": cc_stage}
     info["fit_time_s"] = time.perf_counter() - t0
+    info["constant_factors"] = fixed
     return FitResult(
         params=params,
         stages=stages,
@@ -259,3 +456,30 @@ def fit_staged(
         info=info,
         warnings=warnings,
     )
+
+
+def _linear_stages(points, hfr, published, V_th_V, voltage_column, fixed):
+    """Stages 1-2, or their published fallbacks where the data cannot support them."""
+    if hfr is None or not len(hfr):
+        res = published_stage(
+            "resistance",
+            published,
+            ("k5", "k6", "k7"),
+            "no hfr.csv: k5-k7 are the published values (a polarization-only fit cannot "
+            "separate R j from the activation terms k17 j ln j and k8 j^2)",
+        )
+    else:
+        res = fit_resistance(hfr, published["k7"])
+    ocv = points[points["j_A_cm2"] == 0]
+    if ocv.empty:
+        oc = published_stage(
+            "open_circuit",
+            published,
+            OPEN_CIRCUIT_NAMES,
+            "no j = 0 points: k1-k4 are the published values (reduced model; at j > 0 the "
+            "closed-circuit offset g(T, C_M) absorbs the difference)",
+            V_th_V=float(V_th_V),
+        )
+    else:
+        oc = fit_open_circuit(ocv, V_th_V, voltage_column, published, fixed)
+    return res, oc

@@ -78,6 +78,7 @@ def cross_validate(
     voltage_column: str = "V_comp_V",
     n_screened: int = 0,
     n_screen: int = 0,
+    fixed_factors=None,
 ) -> tuple[np.ndarray, dict]:
     """Leave-runs-out CV: predictions of every point from a fit without its run's fold.
 
@@ -105,6 +106,7 @@ def cross_validate(
             uncertainty=False,
             n_screened=n_screened,
             n_screen=n_screen,
+            fixed_factors=fixed_factors,
         )
         pred[test] = predict(points[test], fit.params)
         fold_rmse.append(rmse(pred[test] - points.loc[test, voltage_column].to_numpy(float)))

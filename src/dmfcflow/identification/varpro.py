@@ -27,7 +27,7 @@ optimiser keeps every measured point inside.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import LinAlgError, cho_factor, cho_solve
@@ -60,6 +60,8 @@ class ClosedCircuitData:
     lnFM: np.ndarray
     lnFA: np.ndarray
     y: np.ndarray  # measured loss V_oc - R j - V
+    # columns of LINEAR_NAMES held out of the fit (a factor constant in the data)
+    zero_columns: tuple[int, ...] = field(default=())
 
     @classmethod
     def from_frame(cls, frame, V_oc, R, voltage_column):
@@ -99,6 +101,8 @@ def design_matrix(theta, d, X: ClosedCircuitData, margin=LIMIT_MARGIN):
             -j2 * X.lnFM,
         ]
     )
+    if X.zero_columns:
+        B[:, list(X.zero_columns)] = 0.0
     return B, frac
 
 
@@ -254,9 +258,13 @@ def fit_closed_circuit_arrays(
     starts: list[np.ndarray],
     max_nfev: int = 400,
     stage_label="closed circuit",
+    bounds: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> ClosedCircuitResult:
-    """Variable-projection least squares from every start; the best valid one wins."""
-    lo, hi = NONLINEAR_BOUNDS
+    """Variable-projection least squares from every start; the best valid one wins.
+
+    ``bounds`` (default NONLINEAR_BOUNDS) may pin a parameter to a tiny interval (held
+    fixed where the data do not vary its factor)."""
+    lo, hi = NONLINEAR_BOUNDS if bounds is None else bounds
     x_scale = np.array([1.0, 1000.0, 0.05, 0.05, 1.0])
     records, best, best_cost = [], None, np.inf
     for i, start in enumerate(starts):

@@ -27,6 +27,16 @@ def _json(path) -> dict:
     return json.loads(Path(path).read_text())
 
 
+def _optional_json(path) -> dict:
+    """A skipped stage's JSON (path None or ""): an empty mapping."""
+    return _json(path) if path else {}
+
+
+def _optional_csv(path) -> pd.DataFrame:
+    """A skipped stage's table (path None or ""): an empty frame."""
+    return pd.read_csv(path) if path else pd.DataFrame()
+
+
 def _num(value):
     if value is None:
         return None
@@ -35,6 +45,8 @@ def _num(value):
 
 
 def _plant_range(plant: pd.DataFrame, strategy: str, algorithm: str) -> dict:
+    if plant.empty:  # no plant configured for this data set
+        return {"min": None, "max": None, "max_abs": None, "limited_points": 0}
     rows = plant[(plant["strategy"] == strategy) & (plant["algorithm"] == algorithm)]
     dev = rows["deviation_plant_pct"].to_numpy(dtype=float)
     limited = rows["plant_limited"].astype(bool).to_numpy() if len(rows) else np.array([])
@@ -80,6 +92,7 @@ def scenario_summary(
     mechanism: pd.DataFrame,
 ) -> dict:
     """One scenario's block of summary.json."""
+    efficiency = efficiency or {"strategies": []}  # {} when the stage is skipped
     eff = {(s["strategy"], s["algorithm"]): s for s in efficiency["strategies"]}
     strategies: dict[str, dict] = {}
     for result in results:
@@ -92,7 +105,7 @@ def scenario_summary(
         if s["algorithm"] == "none"
     }
     mech = {}
-    for (strategy, algorithm), rows in mechanism.groupby(["strategy", "algorithm"], sort=True):
+    for (strategy, algorithm), rows in (mechanism if len(mechanism) else _NO_MECH).groupby(["strategy", "algorithm"], sort=True):
         mech.setdefault(strategy, {})[algorithm] = {
             point: _num(c)
             for point, c in zip(rows["point"], rows["c_interface_mean_mol_L"], strict=True)
@@ -111,6 +124,9 @@ def scenario_summary(
         "unoptimised_mean_efficiency_pct": cases,
         "interface_methanol_mean_mol_L": mech,
     }
+
+
+_NO_MECH = pd.DataFrame(columns=["strategy", "algorithm", "point", "c_interface_mean_mol_L"])
 
 
 def content_sha256(files: Mapping[str, dict]) -> str:
@@ -148,6 +164,9 @@ def degradation_summary(degradation: dict) -> dict:
         "slope_depends_on_j": degradation.get("slope_depends_on_j"),
         "reference_time_h": degradation.get("reference_time_h"),
     }
+    if degradation.get("compensation") == "skipped":  # no degradation runs
+        out["compensation"] = "skipped"
+        out["note"] = degradation.get("reason")
     if "bench_truth_rate_V_h" in degradation:  # data from the virtual bench
         out["true_rate_mV_h"] = 1e3 * degradation["bench_truth_rate_V_h"]
         out["relative_error"] = _num(degradation.get("rate_relative_error"))
@@ -166,7 +185,7 @@ def fit_summary(fit: dict, crossover: dict) -> dict:
         "warnings": fit.get("warnings", []),
         "crossover_rmse_mol_s_cm2": _num(crossover.get("fit", {}).get("rmse_mol_s_cm2")),
         "crossover_relative_rmse": _num(crossover.get("fit", {}).get("relative_rmse")),
-    }
+    } | ({"fallbacks": fit["fallbacks"]} if fit.get("fallbacks") else {})
 
 
 def _paper_op_note(op: dict) -> str:
@@ -347,22 +366,22 @@ def scenario_summary_from_files(
     *,
     strategies: Sequence[str | Path],
     certification: str | Path,
-    plant: str | Path,
-    efficiency: str | Path,
-    mechanism: str | Path,
+    plant: str | Path | None = None,
+    efficiency: str | Path | None = None,
+    mechanism: str | Path | None = None,
 ) -> dict:
     """One scenario's block of summary.json from its artifacts (paths; the layouts are
     in docs/output_contract.md): ``strategies`` are the scenario's strategy JSONs, the
     others its certification JSON, plant-check CSV, efficiency summary JSON and
-    mechanism CSV."""
+    mechanism CSV; each of the last three is None or "" when its stage is skipped."""
     return scenario_summary(
         name,
         spec,
         [Strategy.from_json(path) for path in strategies],
         _json(certification),
-        pd.read_csv(plant),
-        _json(efficiency),
-        pd.read_csv(mechanism),
+        _optional_csv(plant),
+        _optional_json(efficiency),
+        _optional_csv(mechanism),
     )
 
 
@@ -375,12 +394,13 @@ def build_summary(
     validated: str | Path,
     degradation: str | Path,
     fit: str | Path,
-    crossover: str | Path,
-    sensitivity: str | Path,
-    response: str | Path,
+    crossover: str | Path | None,
+    sensitivity: str | Path | None,
+    response: str | Path | None,
     coefficients: str,
     bench_truth: dict | None = None,
     bench_parameters: str | Path | None = None,
+    skipped: Mapping[str, str] | None = None,
 ) -> tuple[dict, pd.DataFrame]:
     """summary.json's content and the paper-comparison table from the stage artifacts.
 
@@ -392,6 +412,9 @@ def build_summary(
     coefficient set (config ``model.coefficients``); ``bench_truth`` is the virtual
     bench's truth document when the data came from the bench, ``bench_parameters`` the
     bench parameter file the plant checks ran on (its hash goes into ``data``).
+    ``crossover``, ``sensitivity`` and ``response`` are None or "" when their stage is
+    skipped; ``skipped`` maps every skipped stage to its sentence (``skipped`` in the
+    summary, only when a stage is skipped).
     """
     missing = sorted(set(scenarios) - set(curves))
     if missing:
@@ -417,14 +440,16 @@ def build_summary(
             None if bench_parameters is None else file_sha256(bench_parameters),
         ),
         "degradation": degradation_summary(_json(degradation)),
-        "fit": fit_summary(_json(fit), _json(crossover)),
+        "fit": fit_summary(_json(fit), _optional_json(crossover)),
         "scenarios": {name: _json(path) for name, path in scenarios.items()},
     }
+    if skipped:
+        summary["skipped"] = dict(skipped)
     comparison = paper_comparison(
         summary,
         pd.read_csv(paper_points),
-        pd.read_csv(response),
-        pd.read_csv(sensitivity),
+        _optional_csv(response),
+        _optional_csv(sensitivity),
         {name: pd.read_csv(path) for name, path in curves.items()},
     )
     summary["paper_comparison"] = (

@@ -39,7 +39,12 @@ def scenario_summary(
     plant: pd.DataFrame,
 ) -> pd.DataFrame:
     """Rows for one scenario: strategies (with certification gaps, plant check) and cases."""
-    plant_rows = plant_summary(plant, scenario.band_pct).set_index(["strategy", "algorithm"])
+    # an empty plant table: no plant configured for the data set (no plant columns)
+    plant_rows = (
+        plant_summary(plant, scenario.band_pct)
+        if len(plant)
+        else pd.DataFrame(columns=["strategy", "algorithm"])
+    ).set_index(["strategy", "algorithm"])
     algos = certification["algorithms"]
     rows = []
     for s in sorted(strategies, key=lambda s: s.sort_key):

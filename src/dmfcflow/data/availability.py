@@ -1,0 +1,185 @@
+"""Which stages a raw-data folder allows (docs/data_contract.md, "Required and optional").
+
+Decided from facts that are cheap to read before any job runs, so that the workflow
+(``workflow/rules/common.smk``) leaves the stages the data cannot support out of the DAG
+instead of failing in them: which files exist, the header of ``polarization.csv``
+(``co2_ppm``) and the ``purpose`` column of ``runs.csv``. Deterministic; no full parse
+(``rawdata.load_raw`` validates the contents).
+
+:func:`check_required` raises :class:`MissingInputError` naming the config key and what
+each missing file is for; :func:`plan` returns, per stage, ``None`` (runs) or the
+sentence saying why it is skipped, as recorded in the validation marker, summary.json and
+the reports.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+from dmfcflow.errors import DmfcflowError
+
+#: Required raw files and what they are for.
+REQUIRED_FILES: dict[str, str] = {
+    "runs.csv": "the operating point (T, C_M, F_M, F_A) and purpose of every test run",
+    "polarization.csv": "the measured I-V points every fit and analysis starts from",
+    "cell.yaml": "the cell's active area (cm2), to convert currents and CO2 flows",
+}
+#: Optional raw files and what each enables (steps.csv and step_response.csv together).
+OPTIONAL_FILES: dict[str, str] = {
+    "hfr.csv": "the resistance sub-model k5-k7 (without it: the published k5-k7)",
+    "steps.csv": "the system-response analysis (with step_response.csv)",
+    "step_response.csv": "the system-response analysis (with steps.csv)",
+}
+#: Fewest degradation runs the degradation regression needs (data/degradation.py).
+MIN_DEGRADATION_RUNS = 3
+
+#: Stages that data can rule out, in the order the reports list them.
+STAGES = (
+    "compensation",
+    "crossover",
+    "efficiency",
+    "efficiency_validation",
+    "validation",
+    "response",
+    "main_effects",
+    "plant",
+)
+
+
+class MissingInputError(DmfcflowError):
+    """A required input (raw-data folder, raw file, bench parameter file) is missing."""
+
+
+def check_required(raw_dir: str | Path) -> None:
+    """Raise :class:`MissingInputError` if config ``raw_dir`` or a required file is
+    missing, or only one of steps.csv / step_response.csv is present."""
+    raw_dir = Path(raw_dir)
+    if not raw_dir.is_dir():
+        raise MissingInputError(
+            f"config raw_dir: {str(raw_dir)!r} is not a folder; raw_dir is the folder of the "
+            f"raw test runs ({', '.join(REQUIRED_FILES)} required; docs/data_contract.md)"
+        )
+    missing = [name for name in REQUIRED_FILES if not (raw_dir / name).is_file()]
+    if missing:
+        lines = [f"  - {name}: {REQUIRED_FILES[name]}" for name in missing]
+        raise MissingInputError(
+            f"config raw_dir: {str(raw_dir)!r} lacks required file(s):\n"
+            + "\n".join(lines)
+            + "\n(docs/data_contract.md)"
+        )
+    steps = [(raw_dir / n).is_file() for n in ("steps.csv", "step_response.csv")]
+    if steps[0] != steps[1]:
+        have, lack = ("steps.csv", "step_response.csv")[:: 1 if steps[0] else -1]
+        raise MissingInputError(
+            f"config raw_dir: {str(raw_dir)!r} has {have} but not {lack}; the step "
+            "experiments need both (or neither: the response analysis is then skipped)"
+        )
+
+
+def check_bench_parameters(path: str) -> None:
+    """Raise :class:`MissingInputError` if config ``bench.parameters`` names no file."""
+    if path and not Path(path).is_file():
+        raise MissingInputError(
+            f"config bench.parameters: {path!r} does not exist; it is the parameter YAML of "
+            'the virtual bench the plant check runs on ("" = the shipped calibrated set)'
+        )
+
+
+def _header(path: Path) -> list[str]:
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        for row in csv.reader(fh):
+            if any(cell.strip() for cell in row):
+                return [cell.strip() for cell in row]
+    return []
+
+
+def purposes(raw_dir: str | Path) -> dict[str, int]:
+    """Runs per purpose in runs.csv (a cheap read of its purpose column)."""
+    counts: dict[str, int] = {}
+    with open(Path(raw_dir) / "runs.csv", newline="", encoding="utf-8-sig") as fh:
+        for row in csv.DictReader(fh, skipinitialspace=True):
+            value = (row.get("purpose") or "").strip()
+            counts[value] = counts.get(value, 0) + 1
+    return counts
+
+
+def facts(raw_dir: str | Path, bench_parameters: str = "") -> dict:
+    """The parse-time facts of a raw-data folder: optional files present, ``co2_ppm`` in
+    the polarization header, runs per purpose, and whether a plant is configured (the
+    data came from the bench: ``bench_truth.json``; or ``bench.parameters`` is set)."""
+    raw_dir = Path(raw_dir)
+    return {
+        "optional_files": sorted(n for n in OPTIONAL_FILES if (raw_dir / n).is_file()),
+        "has_co2_ppm": "co2_ppm" in _header(raw_dir / "polarization.csv"),
+        "purposes": purposes(raw_dir),
+        "plant": (raw_dir / "bench_truth.json").is_file() or bool(bench_parameters),
+    }
+
+
+def _n(counts: dict[str, int], wanted) -> int:
+    return sum(counts.get(p, 0) for p in wanted)
+
+
+def plan(
+    facts: dict,
+    *,
+    validation_purposes=("validation",),
+    measured_purposes=("validation",),
+    sensitivity_purpose="design",
+) -> dict[str, str | None]:
+    """Per stage of :data:`STAGES`: ``None`` if the data allow it, else why it is skipped."""
+    counts = facts["purposes"]
+    co2 = facts["has_co2_ppm"]
+    n_deg = counts.get("degradation", 0)
+    no_co2 = "polarization.csv has no co2_ppm column"
+    return {
+        "compensation": None
+        if n_deg >= MIN_DEGRADATION_RUNS
+        else (
+            f"degradation compensation skipped: runs.csv has {n_deg} run(s) of purpose "
+            f"'degradation' (at least {MIN_DEGRADATION_RUNS} needed); the compensated "
+            "voltages are the measured ones"
+        ),
+        "crossover": None if co2 else f"crossover fit skipped: {no_co2}",
+        "efficiency": None
+        if co2
+        else f"efficiency analysis skipped: {no_co2}, so there is no crossover model",
+        "efficiency_validation": None
+        if co2 and _n(counts, measured_purposes)
+        else (
+            "measured-efficiency validation skipped: "
+            + (
+                no_co2
+                if not co2
+                else f"no runs of efficiency.measured_purposes {list(measured_purposes)}"
+            )
+        ),
+        "validation": None
+        if _n(counts, validation_purposes)
+        else (
+            "validation against held-out runs skipped: no runs of "
+            f"fit.validation_purposes {list(validation_purposes)} in runs.csv"
+        ),
+        "response": None
+        if "steps.csv" in facts["optional_files"]
+        else "system-response analysis skipped: no steps.csv / step_response.csv",
+        "main_effects": None
+        if counts.get(sensitivity_purpose, 0) >= 2
+        else (
+            f"main-effects study skipped: fewer than 2 runs of sensitivity.purpose "
+            f"{sensitivity_purpose!r} in runs.csv"
+        ),
+        "plant": None
+        if facts["plant"]
+        else (
+            "plant check, bench comparison and bench mechanism stage skipped: no plant is "
+            "configured for this data set (no bench_truth.json in raw_dir and no "
+            "bench.parameters); comparing another cell with the virtual bench is meaningless"
+        ),
+    }
+
+
+def skipped(stage_plan: dict[str, str | None]) -> dict[str, str]:
+    """The skipped stages of a :func:`plan` and their sentences."""
+    return {stage: why for stage, why in stage_plan.items() if why is not None}
