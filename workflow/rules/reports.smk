@@ -33,7 +33,10 @@ rule summary:
         fit=FIT_SUMMARY,
         # each only where the data allow its stage (common.smk STAGE_PLAN)
         **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
-        **if_stage("main_effects", {"sensitivity": SENSITIVITY_PAPER_COMPARISON}),
+        **if_stage(
+            "main_effects",
+            {"sensitivity": SENSITIVITY_PAPER_COMPARISON, "design": SENSITIVITY_DESIGN},
+        ),
         **if_stage("response", {"response": RESPONSE_TABLE}),
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
@@ -113,6 +116,7 @@ rule render_campaign_report:
             {
                 "response_table": SENSITIVITY_RESPONSE_TABLE,
                 "anova": SENSITIVITY_ANOVA,
+                "design": SENSITIVITY_DESIGN,
                 "main_effects_figure": SENSITIVITY_FIGURE,
             },
         ),

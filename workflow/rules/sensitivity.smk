@@ -11,6 +11,7 @@ rule sensitivity_main_effects:
         anova=SENSITIVITY_ANOVA,
         snaps=SENSITIVITY_LEVEL_SNAPS,
         missing=SENSITIVITY_MISSING,
+        design=SENSITIVITY_DESIGN,
         figure=report(
             SENSITIVITY_FIGURE,
             caption="../report/sensitivity_main_effects.rst",

@@ -230,7 +230,11 @@ properties:
         default: [0.02, 0.04, 0.06]
       levels:
         type: object
-        description: Design levels per factor (the paper's appendix table); run values are snapped to them.
+        description: >-
+          Optional design levels per factor (the shipped config: the paper's appendix table);
+          run values are snapped to them. Leave the key out (or {}) to infer the levels from
+          the design runs (groups of values within level_tolerance). Give all four factors
+          or none.
         additionalProperties: false
         default: {}
         properties:
@@ -240,28 +244,24 @@ properties:
             minItems: 2
             uniqueItems: true
             description: Temperature levels (K).
-            default: [298.0, 313.0, 323.0, 333.0, 343.0]
           C_M_mol_L:
             type: array
             items: {type: number, exclusiveMinimum: 0}
             minItems: 2
             uniqueItems: true
             description: Methanol concentration levels (mol/L).
-            default: [0.25, 0.5, 1.0, 1.5, 2.0]
           F_M_ccm:
             type: array
             items: {type: number, exclusiveMinimum: 0}
             minItems: 2
             uniqueItems: true
             description: Methanol solution feed levels (cm3/min).
-            default: [3.5, 4.0, 4.5, 5.0, 5.5]
           F_A_sccm:
             type: array
             items: {type: number, exclusiveMinimum: 0}
             minItems: 2
             uniqueItems: true
             description: Air flow levels (sccm).
-            default: [81.2, 93.6, 108.7, 125.2, 140.8]
       level_tolerance:
         type: number
         exclusiveMinimum: 0

@@ -23,6 +23,7 @@ def main(snakemake):
         crossover=inp.get("crossover"),
         sensitivity=inp.get("sensitivity"),
         response=inp.get("response"),
+        design=inp.get("design"),
         coefficients=snakemake.params.coefficients,
         bench_truth=truth,
         bench_parameters=inp.get("bench"),

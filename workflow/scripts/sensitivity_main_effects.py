@@ -7,7 +7,7 @@ import pandas as pd
 from dmfcflow.data.design import DesignError
 from dmfcflow.report.plotting import savefig
 from dmfcflow.sensitivity import SensitivityError, main_effects_study, plot_main_effects
-from dmfcflow.workflow_support import DmfcflowError, run, write_csv
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.sensitivity")
 
@@ -54,6 +54,9 @@ def main(snakemake):
     write_csv(study.anova, snakemake.output.anova)
     write_csv(study.snaps, snakemake.output.snaps)
     write_csv(study.missing, snakemake.output.missing)
+    for warning in study.design["warnings"]:
+        log.warning("%s", warning)
+    write_json(study.design, snakemake.output.design)
     savefig(plot_main_effects(study.main_effects), snakemake.output.figure)
 
 

@@ -47,7 +47,8 @@ class DesignError(DmfcflowError):
 
 
 def check_levels(levels: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]:
-    """Validate ``{factor: levels}`` (every factor, >= 2 distinct positive levels).
+    """Validate ``{factor: levels}`` (every factor, distinct positive levels; a single
+    level is a factor the design holds constant, whose effect is not estimated).
 
     Returns the levels as sorted float arrays.
     """
@@ -56,8 +57,8 @@ def check_levels(levels: Mapping[str, Sequence[float]]) -> dict[str, np.ndarray]
         if factor not in levels:
             raise DesignError(f"levels: factor {factor!r} has no design levels")
         arr = np.asarray(levels[factor], dtype=float)
-        if arr.ndim != 1 or arr.size < 2:
-            raise DesignError(f"levels.{factor}: need at least 2 levels, got {list(arr)}")
+        if arr.ndim != 1 or arr.size < 1:
+            raise DesignError(f"levels.{factor}: need at least 1 level, got {list(arr)}")
         if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
             raise DesignError(f"levels.{factor}: levels must be finite and > 0, got {list(arr)}")
         if np.unique(arr).size != arr.size:
@@ -81,6 +82,26 @@ def snap_values(values, levels, tolerance: float) -> tuple[np.ndarray, np.ndarra
     nearest = lv[np.argmin(dist, axis=-1)]
     ok = np.abs(v - nearest) <= tolerance * np.abs(nearest)
     return np.where(ok, nearest, np.nan), ok
+
+
+def infer_levels(runs: pd.DataFrame, tolerance: float) -> dict[str, list[float]]:
+    """Design levels per factor from the runs' values (config ``sensitivity.levels`` unset).
+
+    The sorted values of each factor are grouped while within ``tolerance`` (relative)
+    of their group's first value; a level is its group's mean (rounded to 6
+    significant digits). A factor with one value gets one level (held constant).
+    """
+    levels = {}
+    for factor in FACTORS:
+        values = np.sort(runs[factor].to_numpy(float))
+        groups: list[list[float]] = []
+        for v in values:
+            if groups and abs(v - groups[-1][0]) <= tolerance * abs(groups[-1][0]):
+                groups[-1].append(v)
+            else:
+                groups.append([v])
+        levels[factor] = [float(f"{np.mean(g):.6g}") for g in groups]
+    return levels
 
 
 def snap_runs(

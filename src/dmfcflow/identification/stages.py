@@ -428,9 +428,10 @@ def fit_staged(
     if uncertainty:
         cc_se, more = closed_circuit_uncertainty(fitted, Xf, r_cc, params, cc_frame)
         info |= more
-        held = len(hold.linear) + len(hold.nonlinear) if hold else 0
-        J = full_jacobian(fitted.theta, fitted.beta, d, Xf)
-        cc_rank = {"rank": stage_rank(J), "n_parameters": J.shape[1] - held}
+        held = (hold.linear + hold.nonlinear) if hold else []
+        free = [i for i, n in enumerate(LINEAR_NAMES + NONLINEAR_NAMES) if n not in held]
+        J = full_jacobian(fitted.theta, fitted.beta, d, Xf)[:, free]
+        cc_rank = {"rank": stage_rank(J), "n_parameters": len(free)}
     warnings = res.warnings + oc.warnings
     warnings.append(
         "closed circuit: the anode prefactor scale (k9..k12 against k13 - k23, k14, k22) is "

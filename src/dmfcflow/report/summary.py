@@ -401,6 +401,7 @@ def build_summary(
     bench_truth: dict | None = None,
     bench_parameters: str | Path | None = None,
     skipped: Mapping[str, str] | None = None,
+    design: str | Path | None = None,
 ) -> tuple[dict, pd.DataFrame]:
     """summary.json's content and the paper-comparison table from the stage artifacts.
 
@@ -414,7 +415,7 @@ def build_summary(
     bench parameter file the plant checks ran on (its hash goes into ``data``).
     ``crossover``, ``sensitivity`` and ``response`` are None or "" when their stage is
     skipped; ``skipped`` maps every skipped stage to its sentence (``skipped`` in the
-    summary, only when a stage is skipped).
+    summary, only when a stage is skipped); ``design`` is the main-effects design JSON.
     """
     missing = sorted(set(scenarios) - set(curves))
     if missing:
@@ -445,6 +446,17 @@ def build_summary(
     }
     if skipped:
         summary["skipped"] = dict(skipped)
+    if design:  # the main-effects design: levels, balance, ANOVA rank, warnings
+        doc = _json(design)
+        summary["sensitivity_design"] = {
+            "levels_source": doc["levels_source"],
+            "runs_per_level": {f: b["runs_per_level"] for f, b in doc["balance"].items()},
+            "anova_rank": [
+                {k: r[k] for k in ("j_ref_A_cm2", "rank", "n_columns", "residual_df")}
+                for r in doc["anova"]
+            ],
+            "warnings": doc["warnings"],
+        }
     comparison = paper_comparison(
         summary,
         pd.read_csv(paper_points),

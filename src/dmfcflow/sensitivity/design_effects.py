@@ -27,7 +27,7 @@ from itertools import product
 import numpy as np
 import pandas as pd
 
-from dmfcflow.data.design import FACTORS, check_levels, snap_runs
+from dmfcflow.data.design import FACTORS, check_levels, infer_levels, snap_runs
 from dmfcflow.sensitivity.common import SensitivityError, level_trend, trend_direction
 
 MISSING_TREATMENTS: tuple[str, ...] = ("drop", "drop_run", "error")
@@ -375,6 +375,8 @@ class MainEffectsStudy:
     main_effects: pd.DataFrame
     response_table: pd.DataFrame
     anova: pd.DataFrame
+    # levels, balance, ANOVA rank and warnings (sensitivity.design_report)
+    design: dict
 
 
 def main_effects_study(
@@ -390,10 +392,16 @@ def main_effects_study(
 
     ``curves``: compensated polarization table (columns run_id, purpose, j_A_cm2,
     the four factors and ``voltage_column``). Factor values are snapped to ``levels``
-    within the relative ``level_tolerance`` (every moved value is in ``snaps``).
+    within the relative ``level_tolerance`` (every moved value is in ``snaps``); empty
+    ``levels`` are inferred from the runs (:func:`dmfcflow.data.design.infer_levels`).
     ``responses`` holds every (run, j_ref) with its snapped levels and a ``used`` flag.
     """
+    from dmfcflow.sensitivity.design_report import design_report
+
     runs = design_runs(curves, purpose)
+    inferred = not levels
+    if inferred:
+        levels = infer_levels(runs, level_tolerance)
     snapped, snaps = snap_runs(runs, levels, level_tolerance)
     table = curves if purpose is None else curves[curves["purpose"] == purpose]
     responses = interpolate_responses(table, j_ref_A_cm2, voltage_column)
@@ -412,4 +420,5 @@ def main_effects_study(
         main_effects=effects,
         response_table=response_table(effects),
         anova=anova_main_effects(used),
+        design=design_report(snapped, check_levels(levels), inferred, used),
     )
