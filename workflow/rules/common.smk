@@ -30,6 +30,10 @@ STAGE_PLAN = availability.plan(
     measured_purposes=config["efficiency"]["measured_purposes"],
     sensitivity_purpose=config["sensitivity"]["purpose"],
 )
+# A factor constant over the training runs is not identified, so not a decision variable:
+# the strategies' bounds collapse onto its value (summary.json: decision_bounds).
+CONSTANT_FACTORS = availability.constant_factors(RAW_DIR, config["fit"]["train_purposes"])
+STRATEGY_BOUNDS = availability.collapse_bounds(config["bounds"], CONSTANT_FACTORS)
 SCENARIOS = list(config["scenarios"])
 ALGORITHMS = list(config["optimisation"]["algorithms"])
 STRATEGY_KINDS = ["regular", "adaptive"]
@@ -171,11 +175,33 @@ def bench_truth_file(wildcards):
     return [str(path)] if path.exists() else []
 
 
+# Report-notebook parameters whose input is absent when its stage is skipped; they are
+# passed as "" (never left at the notebook's default path, which may hold old results).
+OPTIONAL_REPORT_INPUTS = {
+    "scenario.ipynb": ("efficiency_figure", "mechanism", "mechanism_figure", "profiles_figure"),
+    "campaign.ipynb": (
+        "degradation_fit",
+        "degradation_figure",
+        "validation_figure",
+        "response_table",
+        "anova",
+        "design",
+        "main_effects_figure",
+        "step_response",
+        "step_response_figure",
+    ),
+}
+
+
 def papermill_parameters(wildcards, input):
     """`-p NAME PATH` for every named input but the notebook: a report notebook reads
-    exactly its rule's declared inputs, each passed as a papermill parameter."""
-    return " ".join(
+    exactly its rule's declared inputs, each passed as a papermill parameter; `-p NAME ''`
+    for each of its OPTIONAL_REPORT_INPUTS the rule lacks (its stage is skipped)."""
+    names = set(input.keys())
+    given = [
         f"-p {name} {shlex.quote(str(path))}"
         for name, path in input.items()
         if name != "notebook"
-    )
+    ]
+    optional = OPTIONAL_REPORT_INPUTS[Path(input.notebook).name]
+    return " ".join(given + [f"-p {n} ''" for n in optional if n not in names])

@@ -56,6 +56,8 @@ rule summary:
         coefficients=config["model"]["coefficients"],
         # every stage the data do not allow, with its sentence
         skipped=availability.skipped(STAGE_PLAN),
+        # factors constant in the training runs: held, not decision variables
+        constant_factors=CONSTANT_FACTORS,
     script:
         "../scripts/reports_summary.py"
 

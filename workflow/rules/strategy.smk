@@ -27,7 +27,8 @@ rule strategy_solve:
             else {}
         ),
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
     script:
         "../scripts/strategy_solve.py"
 
@@ -58,7 +59,8 @@ rule strategy_certify:
         w2=config["optimisation"]["w2"],
         tolerance_rel=config["optimisation"]["tolerance_rel"],
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
     script:
         "../scripts/strategy_certify.py"
 
@@ -93,7 +95,8 @@ rule strategy_curves:
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
         reference_cases=config["reference_cases"],
     script:
         "../scripts/strategy_curves.py"
@@ -118,7 +121,8 @@ rule strategy_plant_check:
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
         reference_cases=config["reference_cases"],
         # the model is compensated to this cell age, so the bench runs at it too
         degradation_h=config["degradation"]["reference_time_h"],

@@ -28,6 +28,7 @@ def main(snakemake):
         bench_truth=truth,
         bench_parameters=inp.get("bench"),
         skipped=snakemake.params.skipped,
+        constant_factors=snakemake.params.constant_factors,
     )
     check_summary(json.loads(json.dumps(summary, default=float)), inp.schema)
     write_json(summary, snakemake.output.summary)

@@ -117,6 +117,38 @@ def facts(raw_dir: str | Path, bench_parameters: str = "") -> dict:
     }
 
 
+#: Half-width (relative) of a collapsed decision bound (the optimisers need low < high).
+COLLAPSE_REL = 1e-9
+
+
+def constant_factors(raw_dir: str | Path, purposes) -> dict[str, float]:
+    """Factors that take one value over the runs of ``purposes`` in runs.csv (the training
+    runs): ``{factor: value}``. Such a factor is not identified by the fit, so it is not
+    a decision variable either (:func:`collapse_bounds`)."""
+    from dmfcflow.model.quantities import OPERATING_POINT
+
+    values: dict[str, set[float]] = {f: set() for f in OPERATING_POINT}
+    with open(Path(raw_dir) / "runs.csv", newline="", encoding="utf-8-sig") as fh:
+        for row in csv.DictReader(fh, skipinitialspace=True):
+            if (row.get("purpose") or "").strip() not in purposes:
+                continue
+            for f in OPERATING_POINT:
+                try:
+                    values[f].add(float(row.get(f) or "nan"))
+                except ValueError:
+                    return {}  # invalid data: validate_raw_data reports it
+    return {f: v.pop() for f, v in values.items() if len(v) == 1}
+
+
+def collapse_bounds(bounds: dict, constant: dict[str, float]) -> dict:
+    """``bounds`` with each constant factor's pair collapsed onto its value (within
+    :data:`COLLAPSE_REL`, so low < high): it is held, not optimised."""
+    out = {f: list(pair) for f, pair in bounds.items()}
+    for f, v in constant.items():
+        out[f] = [v * (1 - COLLAPSE_REL), v * (1 + COLLAPSE_REL)]
+    return out
+
+
 def _n(counts: dict[str, int], wanted) -> int:
     return sum(counts.get(p, 0) for p in wanted)
 

@@ -402,6 +402,7 @@ def build_summary(
     bench_parameters: str | Path | None = None,
     skipped: Mapping[str, str] | None = None,
     design: str | Path | None = None,
+    constant_factors: Mapping[str, float] | None = None,
 ) -> tuple[dict, pd.DataFrame]:
     """summary.json's content and the paper-comparison table from the stage artifacts.
 
@@ -446,6 +447,14 @@ def build_summary(
     }
     if skipped:
         summary["skipped"] = dict(skipped)
+    if constant_factors:  # not decision variables: their bounds collapsed onto the value
+        summary["decision_bounds"] = {
+            "held_constant": dict(constant_factors),
+            "note": "factor(s) "
+            + ", ".join(constant_factors)
+            + " do not vary in the training runs: held at their value, not fitted and not "
+            "decision variables (the strategy bounds collapse onto the value)",
+        }
     if design:  # the main-effects design: levels, balance, ANOVA rank, warnings
         doc = _json(design)
         summary["sensitivity_design"] = {
