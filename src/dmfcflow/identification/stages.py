@@ -170,7 +170,7 @@ def fit_open_circuit(
     if len(X) < len(free) + 1 or rank < len(free):
         raise IdentificationError(
             f"open circuit: need >= {len(free) + 1} j = 0 points spanning the varying "
-            f"factors, got {len(X)} (rank {rank} of {len(free)})"
+            f"factors, got {len(X)} point(s) of rank {rank} of {len(free)}"
         )
     res = sm.OLS(y, X).fit()
     names = [OPEN_CIRCUIT_NAMES[i] for i in free]

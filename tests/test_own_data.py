@@ -1,0 +1,137 @@
+"""A lab with polarization curves only (issue 14, "Bring your own data"; workflow tier).
+
+``tests/fixtures/raw_polarization_only``: eight curves at four temperatures, C_M, F_M
+and F_A constant; no degradation or validation runs, no j = 0 points, no hfr.csv,
+steps.csv, step_response.csv or co2_ppm column. The workflow (in a temporary copy of the
+repository, config as a new user would write it: raw_dir set, sensitivity.levels left
+out, cheaper optimiser settings) must run through to a fitted model, strategies over
+T only, and reports that say what was skipped and why.
+"""
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from conftest import FIXTURES, copy_repo
+from conftest import snakemake as _snakemake
+
+pytestmark = pytest.mark.workflow
+
+POLARIZATION_ONLY = FIXTURES / "raw_polarization_only"
+
+
+def user_config(repo: Path) -> None:
+    """The shipped config with raw_dir pointing at the fixture and no design levels."""
+    path = repo / "config" / "config.yaml"
+    text = path.read_text()
+    text = text.replace("raw_dir: data/raw", f"raw_dir: {POLARIZATION_ONLY}")
+    text = re.sub(r"  levels:\n(    .*\n)+", "", text, count=1)
+    # a cheaper campaign: one scenario, small optimiser budgets
+    text = re.sub(
+        r"scenarios:\n(  .*\n)+",
+        "scenarios:\n  paper_baseline: {V_set_V: 0.30, j_min_A_cm2: 0.02, "
+        "j_max_A_cm2: 0.06, band_pct: 20.0}\n",
+        text,
+    )
+    text = text.replace("pop_size: 50", "pop_size: 20").replace("n_gen: 80", "n_gen: 20")
+    text = text.replace("cv_folds: 5", "cv_folds: 2").replace("n_starts: 12", "n_starts: 4")
+    path.write_text(text)
+
+
+@pytest.fixture(scope="module")
+def user_run(tmp_path_factory):
+    repo = copy_repo(tmp_path_factory.mktemp("own_data"))
+    user_config(repo)
+    proc = _snakemake(repo)
+    return repo, proc
+
+
+def test_runs_through_to_reports(user_run):
+    repo, _ = user_run
+    for target in (
+        "results/fit/coefficients.csv",
+        "results/model/coefficients.csv",
+        "results/strategy/paper_baseline/certification.json",
+        "results/summary.json",
+        "results/reports/campaign.html",
+        "results/reports/scenario_paper_baseline.html",
+    ):
+        assert (repo / target).is_file(), target
+    for skipped in (
+        "results/fit/crossover.json",
+        "results/analysis/response.csv",
+        "results/strategy/paper_baseline/plant_check.csv",
+        "results/analysis/paper_baseline/mechanism.csv",
+        "results/analysis/paper_baseline/efficiency.csv",
+        "results/preprocess/degradation_fit.csv",
+        "results/fit/validation.png",
+    ):
+        assert not (repo / skipped).exists(), skipped
+
+
+def test_summary_says_what_was_skipped_and_why(user_run):
+    repo, _ = user_run
+    summary = json.loads((repo / "results/summary.json").read_text())
+    skipped = summary["skipped"]
+    assert set(skipped) == {
+        "compensation",
+        "crossover",
+        "efficiency",
+        "efficiency_validation",
+        "validation",
+        "response",
+        "plant",
+    }
+    assert "co2_ppm" in skipped["crossover"]
+    assert "no plant is configured" in skipped["plant"]
+    assert summary["degradation"]["compensation"] == "skipped"
+    assert summary["data"]["source"] == "user data"
+    assert set(summary["fit"]["fallbacks"]) == {"resistance", "open_circuit"}
+    assert set(summary["decision_bounds"]["held_constant"]) == {
+        "C_M_mol_L",
+        "F_M_ccm",
+        "F_A_sccm",
+    }
+    design = summary["sensitivity_design"]
+    assert design["levels_source"] == "inferred from the design runs"
+    assert design["runs_per_level"]["T_K"] == {"298": 2, "313": 2, "328": 2, "343": 2}
+    marker = json.loads((repo / "results/validated/raw_data.json").read_text())
+    assert marker["available"]["stages"]["main_effects"] is True
+    assert marker["available"]["stages"]["crossover"] is False
+
+
+def test_fit_reports_ranks_and_held_terms(user_run):
+    repo, _ = user_run
+    fit = json.loads((repo / "results/fit/fit_summary.json").read_text())
+    assert fit["constant_factors"] == ["C_M_mol_L", "F_M_ccm", "F_A_sccm"]
+    ranks = fit["stage_ranks"]
+    assert ranks["closed_circuit"]["rank"] == ranks["closed_circuit"]["n_parameters"] == 10
+    assert ranks["open_circuit"]["n_parameters"] == 0
+    assert fit["rmse_V"]["training"] < 0.01
+    assert fit["validation"]["skipped"].startswith("validation against held-out runs skipped")
+
+
+def test_strategy_varies_temperature_only(user_run):
+    repo, _ = user_run
+    held = {"C_M_mol_L": 1.0, "F_M_ccm": 4.5, "F_A_sccm": 108.7}
+    for path in (repo / "results/strategy/paper_baseline").glob("*_*.json"):
+        if path.name == "certification.json":
+            continue
+        doc = json.loads(path.read_text())
+        for section in doc["sections"]:
+            op = section["operating_point"]
+            if op is None:
+                continue
+            for factor, value in held.items():
+                assert op[factor] == pytest.approx(value, rel=1e-8), (path.name, factor)
+
+
+def test_reports_say_what_was_skipped(user_run):
+    repo, _ = user_run
+    html = (repo / "results/reports/campaign.html").read_text()
+    assert "What this data set allowed" in html
+    assert "degradation compensation skipped" in html
+    assert "polarization.csv has no co2_ppm column" in html
+    scenario = (repo / "results/reports/scenario_paper_baseline.html").read_text()
+    assert "no plant configured" in scenario
