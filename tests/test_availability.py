@@ -12,8 +12,8 @@ from conftest import FIXTURES, ROOT
 from dmfcflow.data import availability as av
 from dmfcflow.data.degradation import uncompensated
 from dmfcflow.data.design import infer_levels
-from dmfcflow.data.rawdata import RawDataError, load_raw
 from dmfcflow.data.raw_summary import availability, summarize
+from dmfcflow.data.rawdata import RawDataError, load_raw
 from dmfcflow.identification import stages
 from dmfcflow.identification.varpro import ClosedCircuitData, design_matrix
 from dmfcflow.model.parameters import load_parameter_set

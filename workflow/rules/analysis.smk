@@ -117,14 +117,23 @@ rule analysis_response:
 STAGE_TARGETS["analysis"] = [
     *expand(
         [
-            *if_stage("efficiency", [EFFICIENCY_TABLE, EFFICIENCY_SUMMARY, EFFICIENCY_FIGURE]),
+            *if_stage(
+                "efficiency", [EFFICIENCY_TABLE, EFFICIENCY_SUMMARY, EFFICIENCY_FIGURE]
+            ),
             *if_stage(
                 "plant",
-                [MECHANISM_TABLE, MECHANISM_PROFILES, MECHANISM_FIGURE, PROFILES_FIGURE],
+                [
+                    MECHANISM_TABLE,
+                    MECHANISM_PROFILES,
+                    MECHANISM_FIGURE,
+                    PROFILES_FIGURE,
+                ],
             ),
         ],
         scenario=SCENARIOS,
     ),
-    *if_stage("efficiency_validation", list(rules.analysis_efficiency_validation.output)),
+    *if_stage(
+        "efficiency_validation", list(rules.analysis_efficiency_validation.output)
+    ),
     *if_stage("response", list(rules.analysis_response.output)),
 ]

@@ -32,7 +32,9 @@ STAGE_PLAN = availability.plan(
 )
 # A factor constant over the training runs is not identified, so not a decision variable:
 # the strategies' bounds collapse onto its value (summary.json: decision_bounds).
-CONSTANT_FACTORS = availability.constant_factors(RAW_DIR, config["fit"]["train_purposes"])
+CONSTANT_FACTORS = availability.constant_factors(
+    RAW_DIR, config["fit"]["train_purposes"]
+)
 STRATEGY_BOUNDS = availability.collapse_bounds(config["bounds"], CONSTANT_FACTORS)
 SCENARIOS = list(config["scenarios"])
 ALGORITHMS = list(config["optimisation"]["algorithms"])
@@ -151,7 +153,9 @@ def if_stage(stage, paths):
 
 def optional_raw_file(name):
     """Named input of an optional raw file, {} when raw_dir lacks it."""
-    return {name: raw_file(name)} if f"{name}.csv" in RAW_FACTS["optional_files"] else {}
+    return (
+        {name: raw_file(name)} if f"{name}.csv" in RAW_FACTS["optional_files"] else {}
+    )
 
 
 def strategy_results(strategies=STRATEGY_KINDS, **wildcards):
@@ -178,7 +182,12 @@ def bench_truth_file(wildcards):
 # Report-notebook parameters whose input is absent when its stage is skipped; they are
 # passed as "" (never left at the notebook's default path, which may hold old results).
 OPTIONAL_REPORT_INPUTS = {
-    "scenario.ipynb": ("efficiency_figure", "mechanism", "mechanism_figure", "profiles_figure"),
+    "scenario.ipynb": (
+        "efficiency_figure",
+        "mechanism",
+        "mechanism_figure",
+        "profiles_figure",
+    ),
     "campaign.ipynb": (
         "degradation_fit",
         "degradation_figure",

@@ -6,11 +6,21 @@
 
 rule fit_model:
     input:
+        **optional_raw_file("hfr"),
         validated=VALIDATED,
         compensated=COMPENSATED,
         # optional: without it the resistance sub-model is the published k5-k7
-        **optional_raw_file("hfr"),
     output:
+        **if_stage(
+            "validation",
+            {
+                "validation": report(
+                    FIT_VALIDATION_FIGURE,
+                    caption="../report/fit_validation.rst",
+                    category="4 Model fit",
+                )
+            },
+        ),
         coefficients=FIT_COEFFICIENTS,
         summary=FIT_SUMMARY,
         residuals=FIT_RESIDUALS,
@@ -25,16 +35,6 @@ rule fit_model:
             category="4 Model fit",
         ),
         # the validation figure, when there are validation runs
-        **if_stage(
-            "validation",
-            {
-                "validation": report(
-                    FIT_VALIDATION_FIGURE,
-                    caption="../report/fit_validation.rst",
-                    category="4 Model fit",
-                )
-            },
-        ),
     log:
         "logs/fit/fit_model.log",
     benchmark:

@@ -6,11 +6,11 @@
 
 rule scenario_summary:
     input:
+        **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
+        **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
         strategies=strategy_results(),
         certification=CERTIFICATION,
         # each only where the data allow its stage (common.smk STAGE_PLAN)
-        **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
-        **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
     output:
         SCENARIO_SUMMARY,
     log:
@@ -26,24 +26,27 @@ rule scenario_summary:
 
 rule summary:
     input:
+        **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
+        **if_stage(
+            "main_effects",
+            {
+                "sensitivity": SENSITIVITY_PAPER_COMPARISON,
+                "design": SENSITIVITY_DESIGN,
+            },
+        ),
+        **if_stage("response", {"response": RESPONSE_TABLE}),
+        **if_stage("plant", {"bench": BENCH_PARAMETERS}),
         audit=AUDIT_REACHABILITY,
         paper_points=AUDIT_PAPER_POINTS,
         validated=VALIDATED,
         degradation=DEGRADATION_SUMMARY,
         fit=FIT_SUMMARY,
         # each only where the data allow its stage (common.smk STAGE_PLAN)
-        **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
-        **if_stage(
-            "main_effects",
-            {"sensitivity": SENSITIVITY_PAPER_COMPARISON, "design": SENSITIVITY_DESIGN},
-        ),
-        **if_stage("response", {"response": RESPONSE_TABLE}),
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
         # hashed into summary.json (which bench the plant checks ran on)
-        **if_stage("plant", {"bench": BENCH_PARAMETERS}),
     output:
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
@@ -64,12 +67,6 @@ rule summary:
 
 rule render_scenario_report:
     input:
-        notebook="workflow/notebooks/scenario.ipynb",
-        summary=SCENARIO_SUMMARY,
-        certification=CERTIFICATION,
-        strategies_figure=STRATEGIES_FIGURE,
-        convergence_figure=CONVERGENCE_FIGURE,
-        # a skipped stage's inputs are absent: the notebook's default "" says so
         **if_stage("efficiency", {"efficiency_figure": EFFICIENCY_FIGURE}),
         **if_stage(
             "plant",
@@ -79,6 +76,12 @@ rule render_scenario_report:
                 "profiles_figure": PROFILES_FIGURE,
             },
         ),
+        notebook="workflow/notebooks/scenario.ipynb",
+        summary=SCENARIO_SUMMARY,
+        certification=CERTIFICATION,
+        strategies_figure=STRATEGIES_FIGURE,
+        convergence_figure=CONVERGENCE_FIGURE,
+        # a skipped stage's inputs are absent: the notebook's default "" says so
     output:
         notebook=SCENARIO_REPORT_NOTEBOOK,
         html=SCENARIO_REPORT,
@@ -99,20 +102,14 @@ rule render_scenario_report:
 
 rule render_campaign_report:
     input:
-        notebook="workflow/notebooks/campaign.ipynb",
-        summary=SUMMARY,
-        comparison=PAPER_COMPARISON,
-        paper_points=AUDIT_PAPER_POINTS,
-        audit_figure=AUDIT_FIGURE,
-        # a skipped stage's inputs are absent: the notebook's default "" says so
         **if_stage(
             "compensation",
-            {"degradation_fit": DEGRADATION_FIT, "degradation_figure": DEGRADATION_FIGURE},
+            {
+                "degradation_fit": DEGRADATION_FIT,
+                "degradation_figure": DEGRADATION_FIGURE,
+            },
         ),
-        coefficients=FIT_COEFFICIENTS,
-        parity_figure=FIT_PARITY_FIGURE,
         **if_stage("validation", {"validation_figure": FIT_VALIDATION_FIGURE}),
-        runs_figure=FIT_RUNS_FIGURE,
         **if_stage(
             "main_effects",
             {
@@ -126,6 +123,15 @@ rule render_campaign_report:
             "response",
             {"step_response": RESPONSE_TABLE, "step_response_figure": RESPONSE_FIGURE},
         ),
+        notebook="workflow/notebooks/campaign.ipynb",
+        summary=SUMMARY,
+        comparison=PAPER_COMPARISON,
+        paper_points=AUDIT_PAPER_POINTS,
+        audit_figure=AUDIT_FIGURE,
+        # a skipped stage's inputs are absent: the notebook's default "" says so
+        coefficients=FIT_COEFFICIENTS,
+        parity_figure=FIT_PARITY_FIGURE,
+        runs_figure=FIT_RUNS_FIGURE,
         strategy_summary=STRATEGY_SUMMARY,
         scenarios_figure=SCENARIOS_FIGURE,
     output:

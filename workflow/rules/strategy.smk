@@ -132,6 +132,10 @@ rule strategy_plant_check:
 
 rule strategy_summary:
     input:
+        **if_stage(
+            "plant",
+            {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)},
+        ),
         strategies=expand(
             "results/strategy/{scenario}/{strategy}_{algorithm}.json",
             scenario=SCENARIOS,
@@ -140,9 +144,6 @@ rule strategy_summary:
         ),
         certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),
         # the plant checks, when a plant is configured for the data set
-        **if_stage(
-            "plant", {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)}
-        ),
         curves=expand(f"{STRATEGY_DIR}/curves.csv", scenario=SCENARIOS),
     output:
         summary="results/strategy/summary.csv",

@@ -690,8 +690,9 @@ def load_raw(raw_dir: str | Path) -> RawData:
 
 def _absent(spec: TableSpec) -> tuple[pd.DataFrame, np.ndarray, np.ndarray]:
     """An optional table the folder lacks: no rows, its required columns."""
-    frame = pd.DataFrame({c: pd.Series(dtype=object if c in spec.text else float)
-                          for c in spec.required})
+    frame = pd.DataFrame(
+        {c: pd.Series(dtype=object if c in spec.text else float) for c in spec.required}
+    )
     return frame, np.zeros(0, dtype=int), np.zeros(0, dtype=bool)
 
 

@@ -43,7 +43,12 @@ from dmfcflow.identification.result import (
     StageResult,
     coefficient_table,
 )
-from dmfcflow.identification.uncertainty import closed_circuit_uncertainty, full_jacobian
+from dmfcflow.identification.uncertainty import (
+    closed_circuit_uncertainty,
+    full_jacobian,
+    k_jacobian,
+    scaled_condition,
+)
 from dmfcflow.identification.varpro import (
     LINEAR_NAMES,
     NONLINEAR_BOUNDS,
@@ -432,6 +437,12 @@ def fit_staged(
         free = [i for i, n in enumerate(LINEAR_NAMES + NONLINEAR_NAMES) if n not in held]
         J = full_jacobian(fitted.theta, fitted.beta, d, Xf)[:, free]
         cc_rank = {"rank": stage_rank(J), "n_parameters": len(free)}
+        if hold:  # conditioning of what is fitted (the held columns are zero)
+            k_free = [k for k in cc.values if k not in hold.k_names]
+            info["condition_number_fitted_parametrisation"] = scaled_condition(J)
+            info["condition_number_k_parametrisation"] = scaled_condition(
+                k_jacobian(params, cc_frame, k_free)
+            )
     warnings = res.warnings + oc.warnings
     warnings.append(
         "closed circuit: the anode prefactor scale (k9..k12 against k13 - k23, k14, k22) is "

@@ -44,6 +44,11 @@ def _num(value):
     return value if np.isfinite(value) else None
 
 
+def _mV(value_V):
+    """V -> mV, None for a missing or non-finite value."""
+    return None if value_V is None else _num(1e3 * value_V)
+
+
 def _plant_range(plant: pd.DataFrame, strategy: str, algorithm: str) -> dict:
     if plant.empty:  # no plant configured for this data set
         return {"min": None, "max": None, "max_abs": None, "limited_points": 0}
@@ -105,7 +110,8 @@ def scenario_summary(
         if s["algorithm"] == "none"
     }
     mech = {}
-    for (strategy, algorithm), rows in (mechanism if len(mechanism) else _NO_MECH).groupby(["strategy", "algorithm"], sort=True):
+    mechanism = mechanism if len(mechanism) else _NO_MECH  # no plant: no mechanism stage
+    for (strategy, algorithm), rows in mechanism.groupby(["strategy", "algorithm"], sort=True):
         mech.setdefault(strategy, {})[algorithm] = {
             point: _num(c)
             for point, c in zip(rows["point"], rows["c_interface_mean_mol_L"], strict=True)
@@ -176,11 +182,10 @@ def degradation_summary(degradation: dict) -> dict:
 def fit_summary(fit: dict, crossover: dict) -> dict:
     rmse = fit.get("rmse_V", {})
     return {
-        "rmse_training_mV": _num(1e3 * rmse["training"]) if "training" in rmse else None,
-        "rmse_cross_validation_mV": _num(1e3 * rmse["cross_validation"])
-        if "cross_validation" in rmse
-        else None,
-        "rmse_validation_mV": _num(1e3 * rmse["validation"]) if "validation" in rmse else None,
+        # null when a role has no points (e.g. no validation runs: the stage is skipped)
+        "rmse_training_mV": _mV(rmse.get("training")),
+        "rmse_cross_validation_mV": _mV(rmse.get("cross_validation")),
+        "rmse_validation_mV": _mV(rmse.get("validation")),
         "condition_number": _num(fit.get("condition_number_fitted_parametrisation")),
         "warnings": fit.get("warnings", []),
         "crossover_rmse_mol_s_cm2": _num(crossover.get("fit", {}).get("rmse_mol_s_cm2")),
