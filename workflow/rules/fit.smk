@@ -6,11 +6,12 @@
 
 rule fit_model:
     input:
+        # optional: without it the resistance sub-model is the published k5-k7
         **optional_raw_file("hfr"),
         validated=VALIDATED,
         compensated=COMPENSATED,
-        # optional: without it the resistance sub-model is the published k5-k7
     output:
+        # the validation figure, when there are validation runs
         **if_stage(
             "validation",
             {
@@ -34,7 +35,6 @@ rule fit_model:
             caption="../report/fit_runs.rst",
             category="4 Model fit",
         ),
-        # the validation figure, when there are validation runs
     log:
         "logs/fit/fit_model.log",
     benchmark:

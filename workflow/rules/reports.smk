@@ -6,11 +6,11 @@
 
 rule scenario_summary:
     input:
+        # each only where the data allow its stage (common.smk STAGE_PLAN)
         **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
         **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
         strategies=strategy_results(),
         certification=CERTIFICATION,
-        # each only where the data allow its stage (common.smk STAGE_PLAN)
     output:
         SCENARIO_SUMMARY,
     log:
@@ -26,6 +26,8 @@ rule scenario_summary:
 
 rule summary:
     input:
+        # each only where the data allow its stage (common.smk STAGE_PLAN); the bench
+        # parameters are hashed into summary.json (which bench the plant checks ran on)
         **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
         **if_stage(
             "main_effects",
@@ -41,12 +43,10 @@ rule summary:
         validated=VALIDATED,
         degradation=DEGRADATION_SUMMARY,
         fit=FIT_SUMMARY,
-        # each only where the data allow its stage (common.smk STAGE_PLAN)
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",
         truth=bench_truth_file,
-        # hashed into summary.json (which bench the plant checks ran on)
     output:
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
@@ -67,6 +67,7 @@ rule summary:
 
 rule render_scenario_report:
     input:
+        # a skipped stage's inputs are absent: the notebook's default "" says so
         **if_stage("efficiency", {"efficiency_figure": EFFICIENCY_FIGURE}),
         **if_stage(
             "plant",
@@ -81,7 +82,6 @@ rule render_scenario_report:
         certification=CERTIFICATION,
         strategies_figure=STRATEGIES_FIGURE,
         convergence_figure=CONVERGENCE_FIGURE,
-        # a skipped stage's inputs are absent: the notebook's default "" says so
     output:
         notebook=SCENARIO_REPORT_NOTEBOOK,
         html=SCENARIO_REPORT,
@@ -102,6 +102,7 @@ rule render_scenario_report:
 
 rule render_campaign_report:
     input:
+        # a skipped stage's inputs are absent: the notebook's default "" says so
         **if_stage(
             "compensation",
             {
@@ -128,7 +129,6 @@ rule render_campaign_report:
         comparison=PAPER_COMPARISON,
         paper_points=AUDIT_PAPER_POINTS,
         audit_figure=AUDIT_FIGURE,
-        # a skipped stage's inputs are absent: the notebook's default "" says so
         coefficients=FIT_COEFFICIENTS,
         parity_figure=FIT_PARITY_FIGURE,
         runs_figure=FIT_RUNS_FIGURE,

@@ -132,6 +132,7 @@ rule strategy_plant_check:
 
 rule strategy_summary:
     input:
+        # the plant checks, when a plant is configured for the data set
         **if_stage(
             "plant",
             {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)},
@@ -143,7 +144,6 @@ rule strategy_summary:
             algorithm=ALGORITHMS,
         ),
         certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),
-        # the plant checks, when a plant is configured for the data set
         curves=expand(f"{STRATEGY_DIR}/curves.csv", scenario=SCENARIOS),
     output:
         summary="results/strategy/summary.csv",
