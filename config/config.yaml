@@ -72,7 +72,8 @@ sensitivity:
   purpose: design
   # Reference current densities of the main-effects study (A/cm2).
   j_ref_A_cm2: [0.02, 0.04, 0.06]
-  # Design levels per factor (the paper's appendix table).
+  # Design levels per factor (the paper's appendix table). Optional: leave a factor out
+  # (or give []) to infer its levels from the design runs.
   levels:
     T_K: [298.0, 313.0, 323.0, 333.0, 343.0]
     C_M_mol_L: [0.25, 0.5, 1.0, 1.5, 2.0]

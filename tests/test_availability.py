@@ -176,7 +176,7 @@ def test_levels_inferred_and_a_rank_deficient_anova_warns():
     }
     snapped = runs.assign(T_K=[298.25, 298.25, 343.0, 343.0])
     used = snapped.assign(j_ref_A_cm2=0.02, V_V=[0.40, 0.41, 0.30, 0.31])
-    report = design_report(snapped, levels, True, used)
+    report = design_report(snapped, levels, list(levels), used)
     assert report["balance"]["T_K"]["runs_per_level"] == {"298.25": 2, "343": 2}
     assert report["anova"][0]["rank"] == 2 and report["anova"][0]["n_columns"] == 3
     assert any("rank-deficient" in w for w in report["warnings"])

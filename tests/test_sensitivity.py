@@ -461,7 +461,11 @@ def test_config_defaults_are_the_paper_design():
     root = Path(__file__).resolve().parents[1]
     schema = yaml.safe_load((root / "workflow/schemas/config.schema.yaml").read_text())
     sens = schema["properties"]["sensitivity"]["properties"]
+    # levels are optional (inferred from the data when not configured, issue 14); the
+    # shipped config keeps the paper's design
+    shipped = yaml.safe_load((root / "config/config.yaml").read_text())["sensitivity"]
     for f in FACTORS:
-        assert sens["levels"]["properties"][f]["default"] == list(PAPER_DESIGN_LEVELS[f])
+        assert sens["levels"]["properties"][f]["default"] == []
+        assert shipped["levels"][f] == list(PAPER_DESIGN_LEVELS[f])
     assert sens["centre"]["default"] == CENTRE
     assert sens["missing_response"]["enum"] == ["drop", "drop_run", "error"]

@@ -233,35 +233,35 @@ properties:
         description: >-
           Optional design levels per factor (the shipped config: the paper's appendix table);
           run values are snapped to them. Leave the key out (or {}) to infer the levels from
-          the design runs (groups of values within level_tolerance). Give all four factors
-          or none.
+          the design runs (groups of values within level_tolerance); an empty or missing
+          factor list is inferred for that factor alone.
         additionalProperties: false
         default: {}
         properties:
           T_K:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Temperature levels (K).
+            description: Temperature levels (K); [] = inferred from the design runs.
+            default: []
           C_M_mol_L:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Methanol concentration levels (mol/L).
+            description: Methanol concentration levels (mol/L); [] = inferred from the design runs.
+            default: []
           F_M_ccm:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Methanol solution feed levels (cm3/min).
+            description: Methanol solution feed levels (cm3/min); [] = inferred from the design runs.
+            default: []
           F_A_sccm:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Air flow levels (sccm).
+            description: Air flow levels (sccm); [] = inferred from the design runs.
+            default: []
       level_tolerance:
         type: number
         exclusiveMinimum: 0

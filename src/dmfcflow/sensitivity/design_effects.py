@@ -392,16 +392,18 @@ def main_effects_study(
 
     ``curves``: compensated polarization table (columns run_id, purpose, j_A_cm2,
     the four factors and ``voltage_column``). Factor values are snapped to ``levels``
-    within the relative ``level_tolerance`` (every moved value is in ``snaps``); empty
-    ``levels`` are inferred from the runs (:func:`dmfcflow.data.design.infer_levels`).
+    within the relative ``level_tolerance`` (every moved value is in ``snaps``); a factor
+    without levels (missing or empty) gets the levels inferred from the runs
+    (:func:`dmfcflow.data.design.infer_levels`).
     ``responses`` holds every (run, j_ref) with its snapped levels and a ``used`` flag.
     """
     from dmfcflow.sensitivity.design_report import design_report
 
     runs = design_runs(curves, purpose)
-    inferred = not levels
-    if inferred:
-        levels = infer_levels(runs, level_tolerance)
+    inferred = [f for f in FACTORS if not (levels or {}).get(f)]
+    if inferred:  # a factor without configured levels: its levels from the runs
+        found = infer_levels(runs, level_tolerance)
+        levels = {f: found[f] if f in inferred else list(levels[f]) for f in FACTORS}
     snapped, snaps = snap_runs(runs, levels, level_tolerance)
     table = curves if purpose is None else curves[curves["purpose"] == purpose]
     responses = interpolate_responses(table, j_ref_A_cm2, voltage_column)

@@ -57,14 +57,21 @@ def anova_rank(used: pd.DataFrame) -> list[dict]:
 
 
 def design_report(
-    runs: pd.DataFrame, levels: Mapping[str, Sequence[float]], inferred: bool, used
+    runs: pd.DataFrame, levels: Mapping[str, Sequence[float]], inferred, used
 ) -> dict:
-    """The design.json content: levels (and whether inferred), balance, ANOVA ranks and
-    the warnings (a constant factor; a rank-deficient ANOVA)."""
+    """The design.json content: levels (and the factors whose levels were ``inferred``),
+    balance, ANOVA ranks and the warnings (a constant factor; a rank-deficient ANOVA)."""
     ranks = anova_rank(used)
+    inferred = list(inferred)
+    if not inferred:
+        source = "config"
+    elif len(inferred) == len(FACTORS):
+        source = "inferred from the design runs"
+    else:
+        source = "config; inferred from the design runs for " + ", ".join(inferred)
     report = {
         "levels": {f: [float(v) for v in levels[f]] for f in FACTORS},
-        "levels_source": "inferred from the design runs" if inferred else "config",
+        "levels_source": source,
         "n_runs": int(len(runs)),
         "balance": balance(runs, levels),
         "anova": ranks,
