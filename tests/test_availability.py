@@ -181,3 +181,37 @@ def test_levels_inferred_and_a_rank_deficient_anova_warns():
     assert report["anova"][0]["rank"] == 2 and report["anova"][0]["n_columns"] == 3
     assert any("rank-deficient" in w for w in report["warnings"])
     assert any("F_M_ccm has one level" in w for w in report["warnings"])
+
+
+@pytest.mark.parametrize(
+    ("config", "expected"),
+    [
+        ("raw_dir=data/rwa", "config raw_dir: 'data/rwa' is not a folder"),
+        ("bench={parameters: nope.yaml}", "config bench.parameters: 'nope.yaml' does not exist"),
+    ],
+)
+def test_missing_inputs_stop_snakemake_before_any_job(tmp_path, config, expected):
+    """A typo fails when the workflow is parsed (non-zero, the key named), even where old
+    results exist: it never exits 0 on them."""
+    from conftest import copy_repo, snakemake
+
+    repo = copy_repo(tmp_path / "repo")
+    (repo / "results").mkdir()
+    (repo / "results" / "summary.json").write_text("{}")  # an old result
+    proc = snakemake(repo, "-n", "--config", config, check=False, cores=False)
+    assert proc.returncode != 0
+    assert expected in proc.stdout + proc.stderr
+
+
+def test_summary_of_a_scenario_without_plant_efficiency_or_mechanism():
+    from dmfcflow.report.summary import _plant_range, degradation_summary, scenario_summary
+
+    cert = {"reference": {"regular": {"deviation_pct": {"max_abs": 1.0}}, "adaptive": {}}}
+    spec = {"V_set_V": 0.3, "band_pct": 20.0, "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06}
+    block = scenario_summary("s", spec, [], cert, pd.DataFrame(), {}, pd.DataFrame())
+    assert block["interface_methanol_mean_mol_L"] == {}
+    assert block["unoptimised_mean_efficiency_pct"] == {}
+    assert _plant_range(pd.DataFrame(), "regular", "GA")["max"] is None
+    out = degradation_summary({"compensation": "skipped", "reason": "no runs"})
+    assert out["compensation"] == "skipped" and out["note"] == "no runs"
+    assert out["rate_mV_h"] is None
