@@ -14,6 +14,7 @@ from dmfcflow.config import check_config_against_data
 from dmfcflow.data.raw_summary import format_summary, limits_table, summarize
 from dmfcflow.data.rawdata import (
     MAX_PROBLEMS_PER_FILE,
+    OPTIONAL_TABLES,
     PHYSICAL_LIMITS,
     PURPOSES,
     RAW_FILES,
@@ -334,11 +335,27 @@ def test_header_only_file(raw_dir, raw_edit):
     find(err, "hfr.csv", None, None, "has a header but no data rows")
 
 
-@pytest.mark.parametrize("name", RAW_FILES)
+@pytest.mark.parametrize("name", [n for n in RAW_FILES if n[: -len(".csv")] not in OPTIONAL_TABLES])
 def test_missing_file(raw_dir, raw_edit, name):
     raw_edit.remove(name)
     err = expect_error(raw_dir)
     find(err, name, None, None, "file not found", "expected")
+
+
+@pytest.mark.parametrize("removed", ["steps.csv", "step_response.csv"])
+def test_one_step_file_without_the_other(raw_dir, raw_edit, removed):
+    raw_edit.remove(removed)
+    err = expect_error(raw_dir)
+    find(err, removed, None, None, "file not found", "need both files")
+
+
+def test_optional_files_may_be_absent(raw_dir, raw_edit):
+    """hfr.csv, and steps.csv with step_response.csv, are optional (issue 14)."""
+    for name in ("hfr.csv", "steps.csv", "step_response.csv"):
+        raw_edit.remove(name)
+    raw = load_raw(raw_dir)
+    assert raw.hfr.empty and raw.steps.empty and raw.step_response.empty
+    assert list(raw.hfr.columns) == ["T_K", "asr_ohm_cm2"]
 
 
 def test_raw_dir_not_a_directory(tmp_path):
@@ -454,8 +471,8 @@ def test_line_numbers_count_blank_lines(raw_dir, raw_edit):
 
 
 def test_error_is_a_value_error(raw_dir, raw_edit):
-    raw_edit.remove("hfr.csv")
-    with pytest.raises(ValueError, match=r"hfr\.csv: file not found"):
+    raw_edit.remove("polarization.csv")
+    with pytest.raises(ValueError, match=r"polarization\.csv: file not found"):
         load_raw(raw_dir)
 
 
