@@ -53,15 +53,21 @@ def _configure_validate(parser: argparse.ArgumentParser) -> None:
 
 
 def _validate(args: argparse.Namespace) -> int:
+    from dmfcflow.data import availability
+    from dmfcflow.data.raw_summary import availability as availability_record
     from dmfcflow.data.raw_summary import format_summary, summarize
     from dmfcflow.data.rawdata import load_raw
     from dmfcflow.workflow_support import write_json
 
     summary = summarize(load_raw(args.raw_dir))
+    # what the workflow would skip with the shipped config's purposes (README)
+    summary["available"] = availability_record(availability.plan(availability.facts(args.raw_dir)))
     if args.json:
         write_json(summary, args.json)
     if not args.quiet:
         print(format_summary(summary))
+        for why in summary["available"]["skipped"].values():
+            print(f"  skipped: {why}")
     return EXIT_OK
 
 

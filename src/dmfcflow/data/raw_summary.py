@@ -74,6 +74,11 @@ def summarize(raw: RawData) -> dict:
             f"polarization.csv: {len(no_ocv)} run(s) without an open-circuit (j = 0) point: "
             + ", ".join(no_ocv)
         )
+    present = set(present_files(raw.raw_dir))
+    if "hfr.csv" not in present:
+        warnings.append("hfr.csv: absent; the resistance sub-model is the published k5-k7")
+    if "steps.csv" not in present:
+        warnings.append("steps.csv, step_response.csv: absent; no system-response analysis")
     if "co2_ppm" not in pol.columns:
         warnings.append("polarization.csv: no co2_ppm column; the crossover model needs it")
     for key in CELL_RECOMMENDED:
