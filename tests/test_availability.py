@@ -215,3 +215,13 @@ def test_summary_of_a_scenario_without_plant_efficiency_or_mechanism():
     out = degradation_summary({"compensation": "skipped", "reason": "no runs"})
     assert out["compensation"] == "skipped" and out["note"] == "no runs"
     assert out["rate_mV_h"] is None
+
+
+def test_too_few_open_circuit_points_or_one_hfr_temperature_fall_back_marked():
+    points = _points()
+    ocv = points.groupby("run_id").head(1).assign(j_A_cm2=0.0).head(2)  # 2 OCV points
+    hfr = pd.DataFrame({"T_K": [323.0, 323.0, 323.0], "asr_ohm_cm2": [0.2, 0.21, 0.2]})
+    both = pd.concat([ocv, points])
+    res, oc = stages._linear_stages(both, hfr, PUBLISHED, 1.21, "V_comp_V", [])
+    assert "needs >= 3 readings at >= 2 temperatures" in res.info["fallback"]
+    assert "rank" in oc.info["fallback"] and oc.values["k1"] == PUBLISHED["k1"]

@@ -481,7 +481,15 @@ def _linear_stages(points, hfr, published, V_th_V, voltage_column, fixed):
             "separate R j from the activation terms k17 j ln j and k8 j^2)",
         )
     else:
-        res = fit_resistance(hfr, published["k7"])
+        try:
+            res = fit_resistance(hfr, published["k7"])
+        except IdentificationError as err:  # e.g. readings at one temperature only
+            res = published_stage(
+                "resistance",
+                published,
+                ("k5", "k6", "k7"),
+                f"{err}; k5-k7 are the published values",
+            )
     ocv = points[points["j_A_cm2"] == 0]
     if ocv.empty:
         oc = published_stage(
@@ -493,5 +501,14 @@ def _linear_stages(points, hfr, published, V_th_V, voltage_column, fixed):
             V_th_V=float(V_th_V),
         )
     else:
-        oc = fit_open_circuit(ocv, V_th_V, voltage_column, published, fixed)
+        try:
+            oc = fit_open_circuit(ocv, V_th_V, voltage_column, published, fixed)
+        except IdentificationError as err:  # too few j = 0 points for the varying factors
+            oc = published_stage(
+                "open_circuit",
+                published,
+                OPEN_CIRCUIT_NAMES,
+                f"{err}; k1-k4 are the published values (reduced model)",
+                V_th_V=float(V_th_V),
+            )
     return res, oc
