@@ -26,7 +26,10 @@ def main(snakemake):
             purpose=prm.purpose,
         )
     except (SensitivityError, DesignError) as err:
-        raise DmfcflowError(f"{path}: {err} (config section 'sensitivity')") from err
+        raise DmfcflowError(
+            f"{path}: {err} (config section 'sensitivity'; for a design with other levels "
+            "leave sensitivity.levels out and they are inferred from the design runs)"
+        ) from err
     n_runs = study.responses["run_id"].nunique()
     log.info("%d %s runs, reference j %s A/cm2", n_runs, prm.purpose, prm.j_ref_A_cm2)
     for _, s in study.snaps.iterrows():
