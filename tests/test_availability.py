@@ -15,7 +15,12 @@ from dmfcflow.data.design import infer_levels
 from dmfcflow.data.raw_summary import availability, summarize
 from dmfcflow.data.rawdata import RawDataError, load_raw
 from dmfcflow.identification import stages
-from dmfcflow.identification.varpro import ClosedCircuitData, design_matrix
+from dmfcflow.identification.varpro import (
+    ClosedCircuitData,
+    ClosedCircuitResult,
+    design_matrix,
+    from_k,
+)
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.sensitivity.design_report import design_report
 
@@ -143,11 +148,11 @@ def test_closed_circuit_hold_restores_published_terms_with_the_same_predictions(
     frame = pd.DataFrame({"T_K": X.T, "C_M_mol_L": 1.0, "F_M_ccm": 4.5, "F_A_sccm": 108.7})
     hold = stages.closed_circuit_hold(frame, PUBLISHED, stages.constant_factors(frame))
     assert hold.factors == ("C_M_mol_L", "F_M_ccm", "F_A_sccm")
-    theta, beta, d = stages.from_k(PUBLISHED)
+    theta, beta, d = from_k(PUBLISHED)
     Xf = hold.data(X)
     beta_fit = beta.copy()
     beta_fit[[1, 2, 5, 6, 10]] = 0.0  # the held columns are zero in the fit
-    cc = stages.fit_closed_circuit_arrays.__globals__["ClosedCircuitResult"](
+    cc = ClosedCircuitResult(
         theta=theta, beta=beta_fit, d=d, values={}, cost=0.0, starts=[], best_start=0, n_points=n
     )
     restored = hold.restore(cc)

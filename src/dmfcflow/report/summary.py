@@ -390,6 +390,34 @@ def scenario_summary_from_files(
     )
 
 
+def _data_notes(skipped, constant_factors, design) -> dict:
+    """The summary keys that say what the data allowed: ``skipped`` stages,
+    ``decision_bounds`` (constant factors) and ``sensitivity_design`` (each when any)."""
+    out: dict = {}
+    if skipped:
+        out["skipped"] = dict(skipped)
+    if constant_factors:  # not decision variables: their bounds collapsed onto the value
+        out["decision_bounds"] = {
+            "held_constant": dict(constant_factors),
+            "note": "factor(s) "
+            + ", ".join(constant_factors)
+            + " do not vary in the training runs: held at their value, not fitted and not "
+            "decision variables (the strategy bounds collapse onto the value)",
+        }
+    if design:  # the main-effects design: levels, balance, ANOVA rank, warnings
+        doc = _json(design)
+        out["sensitivity_design"] = {
+            "levels_source": doc["levels_source"],
+            "runs_per_level": {f: b["runs_per_level"] for f, b in doc["balance"].items()},
+            "anova_rank": [
+                {k: r[k] for k in ("j_ref_A_cm2", "rank", "n_columns", "residual_df")}
+                for r in doc["anova"]
+            ],
+            "warnings": doc["warnings"],
+        }
+    return out
+
+
 def build_summary(
     *,
     scenarios: Mapping[str, str | Path],
@@ -450,27 +478,7 @@ def build_summary(
         "fit": fit_summary(_json(fit), _optional_json(crossover)),
         "scenarios": {name: _json(path) for name, path in scenarios.items()},
     }
-    if skipped:
-        summary["skipped"] = dict(skipped)
-    if constant_factors:  # not decision variables: their bounds collapsed onto the value
-        summary["decision_bounds"] = {
-            "held_constant": dict(constant_factors),
-            "note": "factor(s) "
-            + ", ".join(constant_factors)
-            + " do not vary in the training runs: held at their value, not fitted and not "
-            "decision variables (the strategy bounds collapse onto the value)",
-        }
-    if design:  # the main-effects design: levels, balance, ANOVA rank, warnings
-        doc = _json(design)
-        summary["sensitivity_design"] = {
-            "levels_source": doc["levels_source"],
-            "runs_per_level": {f: b["runs_per_level"] for f, b in doc["balance"].items()},
-            "anova_rank": [
-                {k: r[k] for k in ("j_ref_A_cm2", "rank", "n_columns", "residual_df")}
-                for r in doc["anova"]
-            ],
-            "warnings": doc["warnings"],
-        }
+    summary |= _data_notes(skipped, constant_factors, design)
     comparison = paper_comparison(
         summary,
         pd.read_csv(paper_points),
