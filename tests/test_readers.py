@@ -52,12 +52,14 @@ def test_model_parameter_set_with_duplicate_key_is_rejected(tmp_path):
 
 def test_bench_parameter_file_with_duplicate_key_is_rejected(tmp_path):
     shipped = resources.files("dmfcflow") / "bench" / "calibrated.yaml"
-    text = shipped.read_text().replace("name: bench_calibrated\n", "name: a\nname: b\n", 1)
+    original = shipped.read_text()
+    first = next(line for line in original.splitlines() if line.startswith("name:"))
+    text = original.replace(f"{first}\n", f"{first}\nname: b\n", 1)
     path = tmp_path / "bench.yaml"
     path.write_text(text)
     with pytest.raises(DuplicateKeyError, match=r"duplicate key 'name' \(first given on line 2\)"):
         load_bench_parameters(path)
-    assert load_bench_parameters().name == "bench_calibrated"
+    assert load_bench_parameters().name == first.split(":", 1)[1].strip()
 
 
 def test_truncated_json_names_file_line_and_column(tmp_path):

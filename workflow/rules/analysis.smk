@@ -111,7 +111,13 @@ rule analysis_response:
         "../scripts/analysis_response.py"
 
 
-# One glance at a scenario; it needs the efficiency of stage 8 besides the strategy stage.
+# Each analysis only where the data allow it (common.smk STAGE_PLAN): efficiency needs
+# the crossover model (co2_ppm), the mechanism stage a configured plant (the bench), the
+# response analysis the step experiments.
+
+
+# One glance at a scenario; it needs the efficiency of stage 8 and the plant check besides
+# the strategy stage, so it runs only where both do.
 rule strategy_overview:
     input:
         curves=CURVES,
@@ -137,17 +143,24 @@ rule strategy_overview:
 STAGE_TARGETS["analysis"] = [
     *expand(
         [
-            EFFICIENCY_TABLE,
-            EFFICIENCY_SUMMARY,
-            EFFICIENCY_FIGURE,
-            MECHANISM_TABLE,
-            MECHANISM_PROFILES,
-            MECHANISM_FIGURE,
-            PROFILES_FIGURE,
+            *if_stage(
+                "efficiency", [EFFICIENCY_TABLE, EFFICIENCY_SUMMARY, EFFICIENCY_FIGURE]
+            ),
+            *if_stage(
+                "plant",
+                [
+                    MECHANISM_TABLE,
+                    MECHANISM_PROFILES,
+                    MECHANISM_FIGURE,
+                    PROFILES_FIGURE,
+                ],
+            ),
         ],
         scenario=SCENARIOS,
     ),
-    *rules.analysis_efficiency_validation.output,
-    *rules.analysis_response.output,
-    *expand(OVERVIEW_FIGURE, scenario=SCENARIOS),
+    *if_stage(
+        "efficiency_validation", list(rules.analysis_efficiency_validation.output)
+    ),
+    *if_stage("response", list(rules.analysis_response.output)),
+    *if_stage("efficiency", if_stage("plant", expand(OVERVIEW_FIGURE, scenario=SCENARIOS))),
 ]

@@ -6,12 +6,37 @@ from importlib.resources import files
 from pathlib import Path
 
 from dmfcflow.bench.parameters import bench_parameter_file
+from snakemake.exceptions import WorkflowError
+
 from dmfcflow.config import check_config
+from dmfcflow.data import availability
 
 check_config(config, files=workflow.configfiles)
 
 RAW_DIR = Path(config["raw_dir"])
 RAW_TABLES = ["runs", "polarization", "hfr", "steps", "step_response"]
+# Missing inputs are errors here, before any job runs (naming the config key and what
+# the file is for), so a typo never reruns nothing and leaves old results in place.
+try:
+    availability.check_required(RAW_DIR)
+    availability.check_bench_parameters(config["bench"].get("parameters") or "")
+except availability.MissingInputError as err:
+    raise WorkflowError(str(err)) from None
+# What the data allow (docs/data_contract.md): a stage the data cannot support is left
+# out of the DAG; its sentence goes to the validation marker, summary.json and reports.
+RAW_FACTS = availability.facts(RAW_DIR, config["bench"].get("parameters") or "")
+STAGE_PLAN = availability.plan(
+    RAW_FACTS,
+    validation_purposes=config["fit"]["validation_purposes"],
+    measured_purposes=config["efficiency"]["measured_purposes"],
+    sensitivity_purpose=config["sensitivity"]["purpose"],
+)
+# A factor constant over the training runs is not identified, so not a decision variable:
+# the strategies' bounds collapse onto its value (summary.json: decision_bounds).
+CONSTANT_FACTORS = availability.constant_factors(
+    RAW_DIR, config["fit"]["train_purposes"]
+)
+STRATEGY_BOUNDS = availability.collapse_bounds(config["bounds"], CONSTANT_FACTORS)
 SCENARIOS = list(config["scenarios"])
 ALGORITHMS = list(config["optimisation"]["algorithms"])
 STRATEGY_KINDS = ["regular", "adaptive"]
@@ -52,6 +77,7 @@ SENSITIVITY_RESPONSE_TABLE = "results/sensitivity/response_table.csv"
 SENSITIVITY_ANOVA = "results/sensitivity/anova.csv"
 SENSITIVITY_LEVEL_SNAPS = "results/sensitivity/level_snaps.csv"
 SENSITIVITY_MISSING = "results/sensitivity/missing_responses.csv"
+SENSITIVITY_DESIGN = "results/sensitivity/design.json"
 SENSITIVITY_FIGURE = "results/sensitivity/main_effects.png"
 SENSITIVITY_SWEEPS = "results/sensitivity/model_sweeps.csv"
 SENSITIVITY_DERIVATIVES = "results/sensitivity/model_derivatives.csv"
@@ -117,7 +143,32 @@ def raw_file(name, ext="csv"):
 
 
 def raw_files():
-    return [raw_file(t) for t in RAW_TABLES] + [raw_file("cell", "yaml")]
+    """The raw files of raw_dir: the required ones and the optional ones present."""
+    return [
+        raw_file(t)
+        for t in RAW_TABLES
+        if f"{t}.csv" in availability.REQUIRED_FILES
+        or f"{t}.csv" in RAW_FACTS["optional_files"]
+    ] + [raw_file("cell", "yaml")]
+
+
+def runs_stage(stage):
+    """Whether the data allow ``stage`` (availability.STAGES); else it is not in the DAG."""
+    return STAGE_PLAN[stage] is None
+
+
+def if_stage(stage, paths):
+    """``paths`` (a list, or a dict of named inputs) when ``stage`` runs, else empty."""
+    if runs_stage(stage):
+        return paths
+    return {} if isinstance(paths, dict) else []
+
+
+def optional_raw_file(name):
+    """Named input of an optional raw file, {} when raw_dir lacks it."""
+    return (
+        {name: raw_file(name)} if f"{name}.csv" in RAW_FACTS["optional_files"] else {}
+    )
 
 
 def strategy_results(strategies=STRATEGY_KINDS, **wildcards):
@@ -141,11 +192,38 @@ def bench_truth_file(wildcards):
     return [local(str(path))] if path.exists() else []
 
 
+# Report-notebook parameters whose input is absent when its stage is skipped; they are
+# passed as "" (never left at the notebook's default path, which may hold old results).
+OPTIONAL_REPORT_INPUTS = {
+    "scenario.ipynb": (
+        "efficiency_figure",
+        "mechanism",
+        "mechanism_figure",
+        "profiles_figure",
+    ),
+    "campaign.ipynb": (
+        "degradation_fit",
+        "degradation_figure",
+        "validation_figure",
+        "response_table",
+        "anova",
+        "design",
+        "main_effects_figure",
+        "step_response",
+        "step_response_figure",
+    ),
+}
+
+
 def papermill_parameters(wildcards, input):
     """`-p NAME PATH` for every named input but the notebook: a report notebook reads
-    exactly its rule's declared inputs, each passed as a papermill parameter."""
-    return " ".join(
+    exactly its rule's declared inputs, each passed as a papermill parameter; `-p NAME ''`
+    for each of its OPTIONAL_REPORT_INPUTS the rule lacks (its stage is skipped)."""
+    names = set(input.keys())
+    given = [
         f"-p {name} {shlex.quote(str(path))}"
         for name, path in input.items()
         if name != "notebook"
-    )
+    ]
+    optional = OPTIONAL_REPORT_INPUTS[Path(input.notebook).name]
+    return " ".join(given + [f"-p {n} ''" for n in optional if n not in names])

@@ -6,11 +6,11 @@
 
 rule scenario_summary:
     input:
+        # each only where the data allow its stage (common.smk STAGE_PLAN)
+        **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
+        **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
         strategies=strategy_results(),
         certification=CERTIFICATION,
-        plant=PLANT_CHECK,
-        efficiency=EFFICIENCY_SUMMARY,
-        mechanism=MECHANISM_TABLE,
     output:
         SCENARIO_SUMMARY,
     log:
@@ -26,20 +26,27 @@ rule scenario_summary:
 
 rule summary:
     input:
+        # each only where the data allow its stage (common.smk STAGE_PLAN); the bench
+        # parameters are hashed into summary.json (which bench the plant checks ran on)
+        **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
+        **if_stage(
+            "main_effects",
+            {
+                "sensitivity": SENSITIVITY_PAPER_COMPARISON,
+                "design": SENSITIVITY_DESIGN,
+            },
+        ),
+        **if_stage("response", {"response": RESPONSE_TABLE}),
+        **if_stage("plant", {"bench": BENCH_PARAMETERS}),
         audit=AUDIT_REACHABILITY,
         paper_points=AUDIT_PAPER_POINTS,
         validated=VALIDATED,
         degradation=DEGRADATION_SUMMARY,
         fit=FIT_SUMMARY,
-        crossover=CROSSOVER_MODEL,
-        sensitivity=SENSITIVITY_PAPER_COMPARISON,
-        response=RESPONSE_TABLE,
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
         schema=workflow_file("schemas/summary.schema.yaml"),
         truth=bench_truth_file,
-        # hashed into summary.json (which bench the plant checks ran on)
-        bench=BENCH_PARAMETERS,
     output:
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
@@ -50,21 +57,31 @@ rule summary:
     params:
         scenario_names=SCENARIOS,
         coefficients=config["model"]["coefficients"],
+        # every stage the data do not allow, with its sentence
+        skipped=availability.skipped(STAGE_PLAN),
+        # factors constant in the training runs: held, not decision variables
+        constant_factors=CONSTANT_FACTORS,
     script:
         "../scripts/reports_summary.py"
 
 
 rule render_scenario_report:
     input:
+        # a skipped stage's inputs are absent: the notebook's default "" says so
+        **if_stage("efficiency", {"efficiency_figure": EFFICIENCY_FIGURE}),
+        **if_stage(
+            "plant",
+            {
+                "mechanism": MECHANISM_TABLE,
+                "mechanism_figure": MECHANISM_FIGURE,
+                "profiles_figure": PROFILES_FIGURE,
+            },
+        ),
         notebook=workflow_file("notebooks/scenario.ipynb"),
         summary=SCENARIO_SUMMARY,
         certification=CERTIFICATION,
         strategies_figure=STRATEGIES_FIGURE,
         convergence_figure=CONVERGENCE_FIGURE,
-        efficiency_figure=EFFICIENCY_FIGURE,
-        mechanism=MECHANISM_TABLE,
-        mechanism_figure=MECHANISM_FIGURE,
-        profiles_figure=PROFILES_FIGURE,
     output:
         notebook=SCENARIO_REPORT_NOTEBOOK,
         html=SCENARIO_REPORT,
@@ -85,22 +102,36 @@ rule render_scenario_report:
 
 rule render_campaign_report:
     input:
+        # a skipped stage's inputs are absent: the notebook's default "" says so
+        **if_stage(
+            "compensation",
+            {
+                "degradation_fit": DEGRADATION_FIT,
+                "degradation_figure": DEGRADATION_FIGURE,
+            },
+        ),
+        **if_stage("validation", {"validation_figure": FIT_VALIDATION_FIGURE}),
+        **if_stage(
+            "main_effects",
+            {
+                "response_table": SENSITIVITY_RESPONSE_TABLE,
+                "anova": SENSITIVITY_ANOVA,
+                "design": SENSITIVITY_DESIGN,
+                "main_effects_figure": SENSITIVITY_FIGURE,
+            },
+        ),
+        **if_stage(
+            "response",
+            {"step_response": RESPONSE_TABLE, "step_response_figure": RESPONSE_FIGURE},
+        ),
         notebook=workflow_file("notebooks/campaign.ipynb"),
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
         paper_points=AUDIT_PAPER_POINTS,
         audit_figure=AUDIT_FIGURE,
-        degradation_fit=DEGRADATION_FIT,
-        degradation_figure=DEGRADATION_FIGURE,
         coefficients=FIT_COEFFICIENTS,
         parity_figure=FIT_PARITY_FIGURE,
-        validation_figure=FIT_VALIDATION_FIGURE,
         runs_figure=FIT_RUNS_FIGURE,
-        response_table=SENSITIVITY_RESPONSE_TABLE,
-        anova=SENSITIVITY_ANOVA,
-        main_effects_figure=SENSITIVITY_FIGURE,
-        step_response=RESPONSE_TABLE,
-        step_response_figure=RESPONSE_FIGURE,
         strategy_summary=STRATEGY_SUMMARY,
         scenarios_figure=SCENARIOS_FIGURE,
     output:

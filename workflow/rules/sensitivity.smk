@@ -1,6 +1,7 @@
 # Stage 5: main-effects sensitivity study (paper Sec. 2.2, Fig. 2): the design data and
 # the model sweeps, and both beside the paper's findings.
 
+
 rule sensitivity_main_effects:
     input:
         curves=COMPENSATED,
@@ -11,6 +12,7 @@ rule sensitivity_main_effects:
         anova=SENSITIVITY_ANOVA,
         snaps=SENSITIVITY_LEVEL_SNAPS,
         missing=SENSITIVITY_MISSING,
+        design=SENSITIVITY_DESIGN,
         figure=report(
             SENSITIVITY_FIGURE,
             caption="../report/sensitivity_main_effects.rst",
@@ -23,7 +25,8 @@ rule sensitivity_main_effects:
     params:
         purpose=config["sensitivity"]["purpose"],
         j_ref_A_cm2=config["sensitivity"]["j_ref_A_cm2"],
-        levels=config["sensitivity"]["levels"],
+        # optional: inferred from the design runs when not configured
+        levels=config["sensitivity"].get("levels") or {},
         level_tolerance=config["sensitivity"]["level_tolerance"],
         missing_response=config["sensitivity"]["missing_response"],
     script:
@@ -71,7 +74,8 @@ rule sensitivity_paper_comparison:
 
 
 STAGE_TARGETS["sensitivity"] = [
-    *rules.sensitivity_main_effects.output,
+    # the design-data study, when runs.csv has runs of sensitivity.purpose
+    *if_stage("main_effects", list(rules.sensitivity_main_effects.output)),
     *rules.sensitivity_model.output,
-    *rules.sensitivity_paper_comparison.output,
+    *if_stage("main_effects", list(rules.sensitivity_paper_comparison.output)),
 ]

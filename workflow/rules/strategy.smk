@@ -27,7 +27,8 @@ rule strategy_solve:
             else {}
         ),
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
     script:
         "../scripts/strategy_solve.py"
 
@@ -58,7 +59,8 @@ rule strategy_certify:
         w2=config["optimisation"]["w2"],
         tolerance_rel=config["optimisation"]["tolerance_rel"],
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
     script:
         "../scripts/strategy_certify.py"
 
@@ -99,7 +101,8 @@ rule strategy_curves:
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
         reference_cases=config["reference_cases"],
     script:
         "../scripts/strategy_curves.py"
@@ -124,7 +127,8 @@ rule strategy_plant_check:
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
         scenario=lambda w: config["scenarios"][w.scenario],
-        bounds=config["bounds"],
+        # collapsed onto the value of a factor constant in the data (common.smk)
+        bounds=STRATEGY_BOUNDS,
         reference_cases=config["reference_cases"],
         # the model is compensated to this cell age, so the bench runs at it too
         degradation_h=config["degradation"]["reference_time_h"],
@@ -134,6 +138,11 @@ rule strategy_plant_check:
 
 rule strategy_summary:
     input:
+        # the plant checks, when a plant is configured for the data set
+        **if_stage(
+            "plant",
+            {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)},
+        ),
         strategies=expand(
             "results/strategy/{scenario}/{strategy}_{algorithm}.json",
             scenario=SCENARIOS,
@@ -141,7 +150,6 @@ rule strategy_summary:
             algorithm=ALGORITHMS,
         ),
         certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),
-        plant=expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS),
         curves=expand(f"{STRATEGY_DIR}/curves.csv", scenario=SCENARIOS),
     output:
         summary="results/strategy/summary.csv",
@@ -165,7 +173,11 @@ STAGE_TARGETS["strategy"] = [
     *expand(
         f"{STRATEGY_DIR}/{{name}}",
         scenario=SCENARIOS,
-        name=["certification.json", "curves.csv", "plant_check.csv"],
+        name=[
+            "certification.json",
+            "curves.csv",
+            *if_stage("plant", ["plant_check.csv"]),
+        ],
     ),
     "results/strategy/summary.csv",
 ]

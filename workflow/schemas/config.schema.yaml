@@ -230,38 +230,38 @@ properties:
         default: [0.02, 0.04, 0.06]
       levels:
         type: object
-        description: Design levels per factor (the paper's appendix table); run values are snapped to them.
+        description: >-
+          Optional design levels per factor (the shipped config: the paper's appendix table);
+          run values are snapped to them. Leave the key out (or {}) to infer the levels from
+          the design runs (groups of values within level_tolerance); an empty or missing
+          factor list is inferred for that factor alone.
         additionalProperties: false
         default: {}
         properties:
           T_K:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Temperature levels (K).
-            default: [298.0, 313.0, 323.0, 333.0, 343.0]
+            description: Temperature levels (K); [] = inferred from the design runs.
+            default: []
           C_M_mol_L:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Methanol concentration levels (mol/L).
-            default: [0.25, 0.5, 1.0, 1.5, 2.0]
+            description: Methanol concentration levels (mol/L); [] = inferred from the design runs.
+            default: []
           F_M_ccm:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Methanol solution feed levels (cm3/min).
-            default: [3.5, 4.0, 4.5, 5.0, 5.5]
+            description: Methanol solution feed levels (cm3/min); [] = inferred from the design runs.
+            default: []
           F_A_sccm:
             type: array
             items: {type: number, exclusiveMinimum: 0}
-            minItems: 2
             uniqueItems: true
-            description: Air flow levels (sccm).
-            default: [81.2, 93.6, 108.7, 125.2, 140.8]
+            description: Air flow levels (sccm); [] = inferred from the design runs.
+            default: []
       level_tolerance:
         type: number
         exclusiveMinimum: 0

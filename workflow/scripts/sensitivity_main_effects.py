@@ -7,7 +7,7 @@ import pandas as pd
 from dmfcflow.data.design import DesignError
 from dmfcflow.report.plotting import savefig
 from dmfcflow.sensitivity import SensitivityError, main_effects_study, plot_main_effects
-from dmfcflow.workflow_support import DmfcflowError, run, write_csv
+from dmfcflow.workflow_support import DmfcflowError, run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.sensitivity")
 
@@ -26,7 +26,10 @@ def main(snakemake):
             purpose=prm.purpose,
         )
     except (SensitivityError, DesignError) as err:
-        raise DmfcflowError(f"{path}: {err} (config section 'sensitivity')") from err
+        raise DmfcflowError(
+            f"{path}: {err} (config section 'sensitivity'; for a design with other levels "
+            "leave sensitivity.levels out and they are inferred from the design runs)"
+        ) from err
     n_runs = study.responses["run_id"].nunique()
     log.info("%d %s runs, reference j %s A/cm2", n_runs, prm.purpose, prm.j_ref_A_cm2)
     for _, s in study.snaps.iterrows():
@@ -54,6 +57,9 @@ def main(snakemake):
     write_csv(study.anova, snakemake.output.anova)
     write_csv(study.snaps, snakemake.output.snaps)
     write_csv(study.missing, snakemake.output.missing)
+    for warning in study.design["warnings"]:
+        log.warning("%s", warning)
+    write_json(study.design, snakemake.output.design)
     savefig(plot_main_effects(study.main_effects), snakemake.output.figure)
 
 
