@@ -175,3 +175,50 @@ bench:
 reports:
   # Jupyter kernel papermill runs the report notebooks with.
   kernel: python3
+
+# Model uncertainty and robust strategies (docs/deployment.md). A run-level bootstrap of
+# the staged fit (warm-started from the full fit's optimum, one start per replicate) plus
+# the model-plant mismatch of the validation runs; the regular and adaptive strategies
+# hold the band for this confidence (a scenario's margin_pct > 0 overrides: nominal model
+# with that margin).
+robustness:
+  n_bootstrap: 16
+  seed: 20190102
+  confidence: 0.95
+
+# Actuator of each operating variable: first-order time constant (s), rate limit (unit/s,
+# null = none), dead time (s) and whether adaptive strategies may adjust it. Defaults:
+# the virtual bench's dynamics (dmfcflow.bench.dynamics.DynamicsParameters); the C_M dead
+# time is the feed-line volume 1.5 cm3 at 4.5 cm3/min.
+actuators:
+  T_K: {tau_s: 240.0, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
+  C_M_mol_L: {tau_s: 20.0, rate_limit_per_s: null, delay_s: 20.0, adjustable: true}
+  F_M_ccm: {tau_s: 1.5, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
+  F_A_sccm: {tau_s: 1.0, rate_limit_per_s: null, delay_s: 0.2, adjustable: true}
+
+# Controller schedule: hysteresis below each switch point (A/cm2) and minimum dwell (s).
+schedule:
+  hysteresis_A_cm2: 0.001
+  min_dwell_s: 30.0
+
+# Load profiles for the load-cycle simulation on the bench dynamics (dt_s: sample step).
+load_profiles:
+  steps: {kind: steps, dt_s: 2.0, levels_A_cm2: [0.02, 0.04, 0.06, 0.03, 0.05, 0.02], dwell_s: 600.0}
+  ramps: {kind: ramps, dt_s: 2.0, points: [[0, 0.02], [1200, 0.06], [1800, 0.06], [3000, 0.02], [3600, 0.02]]}
+  pulses: {kind: pulses, dt_s: 2.0, duration_s: 3600.0, mean_dwell_s: 300.0, seed: 7}
+
+deployment:
+  # Profile of a scenario without its own load_profile key.
+  default_profile: pulses
+  # Strategies compared on the load cycles (kinds; every algorithm).
+  compared: [regular, adaptive_nominal, adaptive, adaptive_flows]
+  # Settling of a switch: time to this fraction of each actuator's change.
+  settle_fraction: 0.9
+  # Recommended strategy: best metric (max or min) on the scenario's own profile.
+  selection: {metric: time_in_band_frac, goal: max}
+
+# Lifetime under degradation: hours until each strategy leaves its band at the measured
+# degradation rate (and its confidence interval), and a re-planned strategy at that age.
+lifetime:
+  max_h: 5000.0
+  confidence: 0.95

@@ -12,6 +12,7 @@ rule scenario_summary:
         plant="results/strategy/{scenario}/plant_check.csv",
         efficiency="results/analysis/{scenario}/efficiency_summary.json",
         mechanism="results/analysis/{scenario}/mechanism.csv",
+        selection="results/dynamics/{scenario}/selection.json",
     output:
         "results/summary/{scenario}.json",
     log:

@@ -8,6 +8,8 @@ STRATEGY_DIR = "results/strategy/{scenario}"
 
 rule strategy_solve:
     input:
+        # the ensemble and mismatch of the robust band (none for a manual margin_pct)
+        unpack(uncertainty_inputs),
         coefficients=ACTIVE_COEFFICIENTS,
     output:
         f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
@@ -28,12 +30,15 @@ rule strategy_solve:
         ),
         scenario=lambda w: config["scenarios"][w.scenario],
         bounds=config["bounds"],
+        robustness=lambda w: robustness_params(w.scenario),
+        adjustable=lambda w: adjustable_params(w.kind),
     script:
         "../scripts/strategy_solve.py"
 
 
 rule strategy_certify:
     input:
+        unpack(uncertainty_inputs),
         coefficients=ACTIVE_COEFFICIENTS,
         regular=lambda w: expand(
             f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
@@ -59,6 +64,7 @@ rule strategy_certify:
         tolerance_rel=config["optimisation"]["tolerance_rel"],
         scenario=lambda w: config["scenarios"][w.scenario],
         bounds=config["bounds"],
+        robustness=lambda w: robustness_params(w.scenario),
     script:
         "../scripts/strategy_certify.py"
 

@@ -11,6 +11,21 @@ definitions:
     items: {type: number}
     minItems: 2
     maxItems: 2
+  actuator:
+    type: object
+    additionalProperties: false
+    required: [tau_s]
+    properties:
+      tau_s: {type: number, minimum: 0, description: First-order time constant (s).}
+      rate_limit_per_s:
+        type: [number, "null"]
+        default: null
+        description: Rate limit (unit of the variable per s); null = none (the bench has none).
+      delay_s: {type: number, minimum: 0, default: 0.0, description: Dead time (s).}
+      adjustable:
+        type: boolean
+        default: true
+        description: Whether adaptive strategies may change this variable between sections.
   operating_point:
     type: object
     additionalProperties: false
@@ -347,9 +362,14 @@ properties:
           minimum: 0
           default: 0.0
           description: >-
-            Design margin (percentage points): the optimisers hold +-(band_pct - margin_pct)
-            so that model-plant mismatch does not carry the cell out of the band; results
-            are reported against band_pct.
+            Manual design margin (percentage points): when > 0 the optimisers hold
+            +-(band_pct - margin_pct) on the nominal model instead of the robust prediction
+            band (robustness.*); results are reported against band_pct.
+        load_profile:
+          type: string
+          description: >-
+            Load profile (a key of load_profiles) of this scenario's load-cycle simulation
+            and strategy selection; default deployment.default_profile.
     propertyNames:
       pattern: "^[A-Za-z][A-Za-z0-9_]*$"
 
@@ -531,3 +551,153 @@ properties:
         type: string
         description: Jupyter kernel name papermill runs the notebooks with.
         default: python3
+
+  robustness:
+    type: object
+    description: >-
+      Model uncertainty and robust strategies: a seeded run-level bootstrap of the staged fit
+      (each replicate warm-started from the full fit's optimum, one start) and the
+      model-plant mismatch of the validation runs; the regular and adaptive kinds hold the
+      band for this confidence.
+    additionalProperties: false
+    default: {}
+    properties:
+      n_bootstrap:
+        type: integer
+        minimum: 2
+        default: 16
+        description: Bootstrap replicates (about 0.4 s each).
+      seed: {type: integer, default: 20190102, description: Seed of the bootstrap draws.}
+      confidence:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.95
+        description: >-
+          Level q: the ensemble's central q interval plus the q quantile of the validation
+          |residual| must lie in the band.
+
+  actuators:
+    type: object
+    description: >-
+      Actuator of each operating variable. Defaults from the virtual bench's dynamics
+      (dmfcflow.bench.dynamics.DynamicsParameters): heater 240 s, mixing reservoir 20 s after
+      a 20 s feed-line delay (1.5 cm3 at 4.5 cm3/min), pump 1.5 s, mass-flow controller 1 s
+      + 0.2 s; the bench has no rate limits.
+    additionalProperties: false
+    default:
+      T_K: {tau_s: 240.0, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
+      C_M_mol_L: {tau_s: 20.0, rate_limit_per_s: null, delay_s: 20.0, adjustable: true}
+      F_M_ccm: {tau_s: 1.5, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
+      F_A_sccm: {tau_s: 1.0, rate_limit_per_s: null, delay_s: 0.2, adjustable: true}
+    properties:
+      T_K: {$ref: "#/definitions/actuator"}
+      C_M_mol_L: {$ref: "#/definitions/actuator"}
+      F_M_ccm: {$ref: "#/definitions/actuator"}
+      F_A_sccm: {$ref: "#/definitions/actuator"}
+
+  schedule:
+    type: object
+    description: Controller schedule of every strategy (results/schedule/).
+    additionalProperties: false
+    default: {}
+    properties:
+      hysteresis_A_cm2:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.001
+        description: j_up - j_down of every switch (A/cm2); the hysteresis lies below the switch.
+      min_dwell_s:
+        type: number
+        minimum: 0
+        default: 30.0
+        description: Minimum time in a section before the controller switches again (s).
+
+  load_profiles:
+    type: object
+    description: >-
+      Named load profiles j(t) for the load-cycle simulation. kind steps (levels_A_cm2,
+      dwell_s), ramps (points [[t_s, j_A_cm2], ...]), pulses (seeded; duration_s,
+      mean_dwell_s, optional j_min_A_cm2 / j_max_A_cm2, default the scenario's range) or
+      csv (path of a t_s, j_A_cm2 file); dt_s the sample step.
+    default: {}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [kind]
+      properties:
+        kind: {type: string, enum: [steps, ramps, pulses, csv], description: Profile kind.}
+        dt_s: {type: number, exclusiveMinimum: 0, default: 1.0, description: Sample step (s).}
+        levels_A_cm2:
+          type: array
+          items: {type: number, exclusiveMinimum: 0}
+          description: steps - the levels (A/cm2).
+        dwell_s: {type: number, exclusiveMinimum: 0, description: steps - time per level (s).}
+        points:
+          type: array
+          items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+          description: ramps - corner points [t_s, j_A_cm2], linear between.
+        duration_s: {type: number, exclusiveMinimum: 0, description: pulses - length (s).}
+        mean_dwell_s:
+          type: number
+          exclusiveMinimum: 0
+          description: pulses - mean of the exponential dwell per level (s).
+        seed: {type: integer, description: pulses - seed of the levels and dwells.}
+        j_min_A_cm2: {type: number, exclusiveMinimum: 0, description: pulses - lowest level.}
+        j_max_A_cm2: {type: number, exclusiveMinimum: 0, description: pulses - highest level.}
+        path: {type: string, description: csv - file with columns t_s, j_A_cm2.}
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9]*$"
+
+  deployment:
+    type: object
+    description: Load-cycle comparison and the recommended strategy per scenario.
+    additionalProperties: false
+    default: {}
+    properties:
+      default_profile:
+        type: string
+        default: pulses
+        description: Load profile of a scenario without its own load_profile.
+      compared:
+        type: array
+        items: {type: string, enum: [regular, adaptive, adaptive_nominal, adaptive_flows]}
+        default: [regular, adaptive_nominal, adaptive, adaptive_flows]
+        description: Strategy kinds played on the load cycles (every algorithm).
+      settle_fraction:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.9
+        description: A switch is settled when every actuator covered this fraction of its change.
+      selection:
+        type: object
+        additionalProperties: false
+        default: {metric: time_in_band_frac, goal: max}
+        description: Rule for the recommended strategy, on the scenario's own profile.
+        properties:
+          metric:
+            type: string
+            enum: [time_in_band_frac, longest_excursion_s, worst_deviation_pct, n_switches,
+              mean_efficiency, energy_Wh, methanol_mol]
+            default: time_in_band_frac
+            description: Dynamic metric to rank by (ties broken by fewer switches).
+          goal: {type: string, enum: [max, min], default: max, description: Maximise or minimise it.}
+
+  lifetime:
+    type: object
+    description: Operating hours until each strategy leaves its band under degradation.
+    additionalProperties: false
+    default: {}
+    properties:
+      max_h:
+        type: number
+        exclusiveMinimum: 0
+        default: 5000.0
+        description: Longest horizon reported (h); a longer lifetime is reported as this.
+      confidence:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.95
+        description: Level of the interval of the degradation rate (normal, its standard error).

@@ -1,4 +1,7 @@
-"""Reference search (grid + scipy polish; greedy covering), GA/PSO gaps -> certification.json."""
+"""Reference search (grid + scipy polish; greedy covering), GA/PSO gaps -> certification.json.
+
+The search runs on the voltage function the regular and adaptive kinds were solved on
+(the robust prediction band edge by default)."""
 
 from dmfcflow.strategy import (
     Strategy,
@@ -8,6 +11,7 @@ from dmfcflow.strategy import (
     reference_regular,
 )
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
+from dmfcflow.strategy.robust import load_uncertainty, robust_voltage_fn
 from dmfcflow.workflow_support import run, write_json
 
 
@@ -16,6 +20,12 @@ def main(snakemake):
     scenario, bounds = scenario_and_bounds(snakemake.wildcards.scenario, p.scenario, p.bounds)
     coefficients = load_coefficients(snakemake.input.coefficients)
     voltage_fn = model_voltage_fn(coefficients)
+    if "ensemble" in snakemake.input.keys():
+        # the regular and adaptive kinds are robust: certify them on the same band
+        unc = load_uncertainty(
+            snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
+        )
+        voltage_fn = robust_voltage_fn(voltage_fn, unc, scenario.V_set_V)
     regular = {s.algorithm: s for s in map(Strategy.from_json, snakemake.input.regular)}
     adaptive = {s.algorithm: s for s in map(Strategy.from_json, snakemake.input.adaptive)}
     grid = dict(

@@ -1,10 +1,14 @@
-"""One strategy (regular|adaptive) of one scenario and algorithm -> {kind}_{algorithm}.json.
+"""One strategy of one scenario, kind and algorithm -> {kind}_{algorithm}.json.
 
-An infeasible scenario is a result (status "infeasible"), not a failed job.
+Robust kinds hold the band for the prediction band (bootstrap ensemble quantile plus the
+validation mismatch) unless the scenario sets a manual margin_pct. An infeasible
+scenario is a result (status "infeasible" / "infeasible_at_confidence"), not a failed job.
 """
 
 from dmfcflow.strategy import model_voltage_fn, solve_strategy
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
+from dmfcflow.strategy.kinds import kind_spec
+from dmfcflow.strategy.robust import finish, load_uncertainty, robust_voltage_fn
 from dmfcflow.workflow_support import run, write_json
 
 
@@ -13,17 +17,25 @@ def main(snakemake):
     w = snakemake.wildcards
     scenario, bounds = scenario_and_bounds(w.scenario, p.scenario, p.bounds)
     coefficients = load_coefficients(snakemake.input.coefficients)
+    nominal = model_voltage_fn(coefficients)
+    unc = None
+    if "ensemble" in snakemake.input.keys():
+        unc = load_uncertainty(
+            snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
+        )
+    robust = unc is not None and kind_spec(w.kind).robust
     strategy = solve_strategy(
         w.kind,
         scenario,
-        model_voltage_fn(coefficients),
+        robust_voltage_fn(nominal, unc, scenario.V_set_V) if robust else nominal,
         bounds,
         w.algorithm,
         **p.optimisation,
         **p.weights,
+        adjustable=p.adjustable,
         coefficients_sha256=coefficients_digest(coefficients),
     )
-    write_json(strategy.to_json(), snakemake.output[0])
+    write_json(finish(strategy, w.kind, nominal, unc, robust).to_json(), snakemake.output[0])
 
 
 run(snakemake, main)

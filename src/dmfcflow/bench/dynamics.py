@@ -130,3 +130,70 @@ def step_response(
     for key in FACTORS:
         out[f"{key}_eff"] = eff[key]
     return pd.DataFrame(out)
+
+
+def actuator_response(
+    t_s, u, tau_s: float, rate_limit_per_s: float | None = None, delay_s: float = 0.0, y0=None
+) -> np.ndarray:
+    """Output of a first-order actuator ``tau dy/dt = u(t - delay) - y`` with ``|dy/dt| <= r``.
+
+    ``u`` is the commanded value at the sample times ``t_s`` (held between samples); the
+    exact zero-order-hold step ``y += (1 - exp(-dt/tau)) (u - y)`` is clipped to ``r dt``.
+    ``y0`` (default u[0]) is the output before the first sample.
+    """
+    t = np.asarray(t_s, dtype=float)
+    u = np.asarray(u, dtype=float)
+    if delay_s > 0:
+        idx = np.searchsorted(t, t - delay_s, side="right") - 1
+        u = np.where(idx >= 0, u[np.maximum(idx, 0)], u[0])
+    y = np.empty_like(u)
+    prev = float(u[0] if y0 is None else y0)
+    t_prev = t[0]
+    for k in range(u.size):
+        dt = t[k] - t_prev
+        a = 1.0 - np.exp(-dt / tau_s) if tau_s > 0 else 1.0
+        step = a * (u[k] - prev)
+        if rate_limit_per_s is not None:
+            step = float(np.clip(step, -rate_limit_per_s * dt, rate_limit_per_s * dt))
+        prev = prev + step
+        y[k] = prev
+        t_prev = t[k]
+    return y
+
+
+def simulate_commands(
+    t_s,
+    j_A_cm2,
+    commanded: dict,
+    actuators: dict,
+    params: BenchParameters | None = None,
+    tau_cell_s: float = DynamicsParameters.tau_cell_s,
+    degradation_h: float = 0.0,
+) -> pd.DataFrame:
+    """Noise-free V(t) for time series of the load ``j_A_cm2`` and commanded set-points.
+
+    ``commanded`` maps T_K .. F_A_sccm to arrays over ``t_s``; ``actuators`` maps them to
+    ``(tau_s, rate_limit_per_s | None, delay_s)``. Each set-point reaches the cell through
+    :func:`actuator_response` (starting settled at its first value); the voltage follows
+    the quasi-steady bench voltage through the cell lag ``tau_cell_s`` (s), starting at
+    its first steady state. Columns: t_s, j_A_cm2, V_V, V_qs_V, limited, the commanded
+    variables and the effective ones (``*_eff``).
+    """
+    t = np.asarray(t_s, dtype=float)
+    j = np.broadcast_to(np.asarray(j_A_cm2, dtype=float), t.shape)
+    eff = {}
+    for key in FACTORS:
+        tau, rate, delay = actuators[key]
+        eff[key] = actuator_response(t, commanded[key], tau, rate, delay)
+    sol = solve(j, *(eff[k] for k in FACTORS), params, degradation_h)
+    V_qs = np.asarray(sol.V_V, dtype=float)
+    limited = np.asarray(sol.limited, dtype=bool) | ~np.isfinite(V_qs)
+    # past the limiting current the cell cannot hold the load: count it as 0 V
+    V_in = np.where(limited, 0.0, V_qs)
+    V = first_order_filter(t, V_in, tau_cell_s, float(V_in[0]))
+    out = {"t_s": t, "j_A_cm2": j, "V_V": V, "V_qs_V": V_qs, "limited": limited}
+    for key in FACTORS:
+        out[key] = np.asarray(commanded[key], dtype=float)
+    for key in FACTORS:
+        out[f"{key}_eff"] = eff[key]
+    return pd.DataFrame(out)

@@ -323,8 +323,8 @@ def paper_comparison(
 def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
     """One scenario's block of summary.json from its artifacts: ``inputs`` has the
     attributes ``strategies`` (the four strategy JSONs), ``certification``, ``plant``,
-    ``efficiency`` and ``mechanism`` (paths)."""
-    return scenario_summary(
+    ``efficiency``, ``mechanism`` and optionally ``selection`` (paths)."""
+    out = scenario_summary(
         name,
         spec,
         [Strategy.from_json(path) for path in inputs.strategies],
@@ -333,6 +333,11 @@ def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
         _json(inputs.efficiency),
         pd.read_csv(inputs.mechanism),
     )
+    selection = getattr(inputs, "selection", None)
+    if selection:
+        # the recommended strategy of the load cycles (docs/deployment.md)
+        out["deployment"] = _json(selection)
+    return out
 
 
 def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict, pd.DataFrame]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from dmfcflow.strategy.actuators import pin_fixed
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, SectionProblem, VoltageFn
 from dmfcflow.strategy.regular import schedule_deviation, section_record
 from dmfcflow.strategy.runner import solve
@@ -73,12 +74,16 @@ def solve_adaptive(
     w2: float,
     restarts: int = 0,
     coefficients_sha256: str | None = None,
+    adjustable: tuple[str, ...] | None = None,
 ) -> Strategy:
     """Solve the adaptive problem section by section with ``algorithm``.
 
     A section whose run finds nothing feasible is restarted up to ``restarts`` times
-    (new seeds) before the schedule is declared infeasible there.
+    (new seeds) before the schedule is declared infeasible there. Only the variables in
+    ``adjustable`` (default: all) change between sections; the others are optimised in
+    the first section and pinned there (:func:`dmfcflow.strategy.actuators.pin_fixed`).
     """
+
     j = scenario.j_grid(j_grid_points)
     m = j.size
     sections: list[Section] = []
@@ -86,8 +91,10 @@ def solve_adaptive(
     n_eval = 0
     i0 = 0
     infeasible_at = None
+    search: dict = {}
+    section_bounds = bounds
     while i0 < m - 1:
-        problem = SectionProblem(scenario, voltage_fn, bounds, j, i0, w1, w2)
+        problem = SectionProblem(scenario, voltage_fn, section_bounds, j, i0, w1, w2)
         # a distinct, reproducible seed per section
         res = solve(problem, algorithm, pop_size, n_gen, seed + len(sections), restarts)
         n_eval += res.n_evaluations
@@ -96,9 +103,12 @@ def solve_adaptive(
         if not res.feasible:
             # the first grid point this start cannot reach within the band
             infeasible_at = float(j[_first_unreachable(problem, z, i0)])
+            search["best_deviation_at_infeasible_pct"] = 100.0 * (scenario.band + res.cv)
             break
         i_end = int(problem.end_index(z[4]))
         sections.append(section_record(z[:4], j, i0, i_end, voltage_fn))
+        if adjustable is not None and len(sections) == 1:
+            section_bounds = pin_fixed(bounds, z[:4], adjustable)
         i0 = i_end
     return adaptive_strategy(
         scenario,
@@ -110,6 +120,7 @@ def solve_adaptive(
         provenance=Provenance(coefficients_sha256, seed),
         n_evaluations=n_eval,
         history=history,
+        **({"search": search} if search else {}),
     )
 
 

@@ -1,11 +1,43 @@
-"""One solve entry point over the strategy kind (regular: paper section 2.3; adaptive: eq. 2)."""
+"""One solve entry point over the strategy kind (regular: paper section 2.3; adaptive: eq. 2).
+
+Every kind is a base problem (regular | adaptive), whether its band is held robustly
+(the prediction band of :mod:`dmfcflow.strategy.robust`; else the nominal model) and
+which variables it may adjust between sections (:data:`KIND_SPECS`).
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+from dmfcflow.strategy.actuators import FLOWS
 from dmfcflow.strategy.adaptive import solve_adaptive
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, StrategyError, VoltageFn
 from dmfcflow.strategy.regular import solve_regular
 from dmfcflow.strategy.types import KINDS, Strategy
+
+
+@dataclass(frozen=True)
+class KindSpec:
+    """Base problem, robust or nominal band, and the adjustable variables (None: config)."""
+
+    base: str
+    robust: bool = True
+    adjustable: tuple[str, ...] | None = None
+
+
+KIND_SPECS: dict[str, KindSpec] = {
+    "regular": KindSpec("regular"),
+    "adaptive": KindSpec("adaptive"),
+    "adaptive_nominal": KindSpec("adaptive", robust=False),
+    "adaptive_flows": KindSpec("adaptive", adjustable=FLOWS),
+}
+assert tuple(KIND_SPECS) == KINDS
+
+
+def kind_spec(kind: str) -> KindSpec:
+    if kind not in KIND_SPECS:
+        raise StrategyError(f"strategy kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    return KIND_SPECS[kind]
 
 
 def solve_strategy(
@@ -17,19 +49,37 @@ def solve_strategy(
     *,
     w1: float | None = None,
     w2: float | None = None,
+    adjustable: tuple[str, ...] | None = None,
     **settings,
 ) -> Strategy:
-    """Solve the ``kind`` (regular|adaptive) strategy of ``scenario`` with ``algorithm``.
+    """Solve the ``kind`` strategy of ``scenario`` with ``algorithm`` on ``voltage_fn``.
 
     ``settings`` are the optimiser settings of :func:`~dmfcflow.strategy.regular.solve_regular`
     (pop_size, n_gen, seed, j_grid_points, restarts, coefficients_sha256). ``w1`` (1/V) and
     ``w2`` (A/cm2) weigh the adaptive objective (paper eq. 2) and are required for it
-    only. An infeasible scenario is a result (status "infeasible"), not an error.
+    only; ``adjustable`` (adaptive kinds) are the variables that may change between
+    sections (the kind's own set wins). The result is labelled ``kind``. An infeasible
+    scenario is a result (status "infeasible"), not an error.
     """
-    if kind == "regular":
+    spec = kind_spec(kind)
+    if spec.base == "regular":
         return solve_regular(scenario, voltage_fn, bounds, algorithm, **settings)
-    if kind == "adaptive":
-        if w1 is None or w2 is None:
-            raise StrategyError("optimisation.w1 and optimisation.w2 are needed for adaptive")
-        return solve_adaptive(scenario, voltage_fn, bounds, algorithm, **settings, w1=w1, w2=w2)
-    raise StrategyError(f"strategy kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    if w1 is None or w2 is None:
+        raise StrategyError("optimisation.w1 and optimisation.w2 are needed for adaptive")
+    strategy = solve_adaptive(
+        scenario,
+        voltage_fn,
+        bounds,
+        algorithm,
+        **settings,
+        w1=w1,
+        w2=w2,
+        adjustable=spec.adjustable or adjustable,
+    )
+    return strategy if kind == "adaptive" else _relabel(strategy, kind)
+
+
+def _relabel(strategy: Strategy, kind: str) -> Strategy:
+    import dataclasses
+
+    return dataclasses.replace(strategy, kind=kind)

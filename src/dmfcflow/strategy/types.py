@@ -34,8 +34,10 @@ import numpy as np
 from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.strategy.problems import Scenario, StrategyError, deviation_summary
 
-#: Strategy kinds, in the order tables and figures list them.
-KINDS: tuple[str, ...] = ("regular", "adaptive")
+#: Strategy kinds, in the order tables and figures list them: ``regular`` and ``adaptive``
+#: are robust by default (docs/deployment.md), ``adaptive_nominal`` holds the band on the
+#: nominal model only (the paper's formulation), ``adaptive_flows`` adjusts F_M and F_A only.
+KINDS: tuple[str, ...] = ("regular", "adaptive", "adaptive_nominal", "adaptive_flows")
 #: Rank of each kind in that order (sort key of tables).
 KIND_ORDER: dict[str, int] = {kind: k for k, kind in enumerate(KINDS)}
 #: ``ok``: the schedule covers [j_min, j_max]; ``infeasible``: it cannot (see
@@ -248,6 +250,8 @@ class Strategy:
     j_grid_points: int | None = None
     history: list[dict] = field(default_factory=list)
     search: dict = field(default_factory=dict)
+    #: how the band was held (mode ensemble|margin_pct, band deviation, mismatch), if known
+    robust_details: dict = field(default_factory=dict)
 
     def __post_init__(self):
         object.__setattr__(self, "sections", tuple(self.sections))
@@ -279,7 +283,11 @@ class Strategy:
 
     @property
     def robustness(self) -> dict:
-        return {"confidence": self.confidence, "margin_pct": self.scenario.margin_pct}
+        return {
+            **self.robust_details,
+            "confidence": self.confidence,
+            "margin_pct": self.scenario.margin_pct,
+        }
 
     def pieces(self, j_grid) -> list[tuple[int, np.ndarray, np.ndarray]]:
         """``(section, x (4,), j (k,))`` per section: the grid points between its bounds."""
@@ -381,6 +389,9 @@ def _fields(doc: Mapping, where: str) -> dict:
             None if plant is None else Deviation.from_json(plant, where, "plant_deviation_pct")
         ),
         confidence=robustness.get("confidence"),
+        robust_details={
+            k: v for k, v in robustness.items() if k not in ("confidence", "margin_pct")
+        },
         provenance=Provenance(provenance.get("coefficients_sha256"), provenance.get("seed")),
         n_evaluations=doc.get("n_evaluations"),
         j_grid_points=doc.get("j_grid_points"),

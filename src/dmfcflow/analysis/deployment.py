@@ -1,0 +1,117 @@
+"""The deployment table of a scenario and the rule that recommends one strategy.
+
+One row per compared strategy (kind, algorithm): status and band claims, the nominal
+model's and the prediction band's steady-state deviation, the bench's (plant check), the
+robust margin, the price of robustness, the slowest switch, the load-cycle metrics of
+every profile and the lifetime under degradation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from dmfcflow.strategy.types import Strategy
+
+
+def _settling(switches: pd.DataFrame, kind: str, algorithm: str) -> tuple[float, str]:
+    """Slowest switch settling (s) of a strategy and the variables that move."""
+    if switches.empty:
+        return 0.0, ""
+    col = next(c for c in switches.columns if c.startswith("settling_"))
+    own = switches[(switches["strategy"] == kind) & (switches["algorithm"] == algorithm)]
+    moving = own[own["moves"].astype(bool)]
+    if moving.empty:
+        return 0.0, ""
+    return float(moving[col].max()), " ".join(sorted(moving["variable"].unique()))
+
+
+def _plant(plant: pd.DataFrame, kind: str, algorithm: str) -> float:
+    """Largest |deviation| (%) on the bench; NaN if a point is past its limiting current."""
+    grp = plant[(plant["strategy"] == kind) & (plant["algorithm"] == algorithm)]
+    dev = grp["deviation_plant_pct"].to_numpy(float)
+    if dev.size == 0 or not np.all(np.isfinite(dev)):
+        return float("nan")
+    return float(np.abs(dev).max())
+
+
+def deployment_table(
+    strategies: list[Strategy],
+    metrics: pd.DataFrame,
+    plant: pd.DataFrame,
+    switches: pd.DataFrame,
+    lifetime: pd.DataFrame,
+    profiles: list[str],
+) -> pd.DataFrame:
+    """The deployment table (module docstring); one row per strategy."""
+    rows = []
+    for s in sorted(strategies, key=lambda s: s.sort_key):
+        band = s.robustness.get("band_deviation_pct") or {}
+        plant_abs = _plant(plant, s.kind, s.algorithm)
+        settle, moving = _settling(switches, s.kind, s.algorithm)
+        row = {
+            "strategy": s.kind,
+            "algorithm": s.algorithm,
+            "status": s.status,
+            "within_band": bool(s.within_band),
+            "n_adjustments": s.n_adjustments,
+            "model_max_abs_pct": s.deviation_pct.max_abs,
+            "band_max_abs_pct": band.get("max_abs", float("nan")),
+            # how far inside the band the nominal model is held (percentage points)
+            "robust_margin_pct": s.scenario.band_pct - s.deviation_pct.max_abs,
+            "plant_max_abs_pct": plant_abs,
+            "plant_within_band": bool(np.isfinite(plant_abs) and plant_abs <= s.scenario.band_pct),
+            "max_switch_settling_s": settle,
+            "moving_variables": moving,
+        }
+        for profile in profiles:
+            m = metrics[
+                (metrics["strategy"] == s.kind)
+                & (metrics["algorithm"] == s.algorithm)
+                & (metrics["profile"] == profile)
+            ]
+            for key in ("time_in_band_frac", "longest_excursion_s", "worst_deviation_pct"):
+                row[f"{profile}_{key}"] = float(m[key].iloc[0]) if len(m) else float("nan")
+            for key in ("n_switches", "mean_efficiency", "energy_Wh", "methanol_mol"):
+                row[f"{profile}_{key}"] = float(m[key].iloc[0]) if len(m) else float("nan")
+        life = lifetime[(lifetime["strategy"] == s.kind) & (lifetime["algorithm"] == s.algorithm)]
+        for key in ("lifetime_h", "lifetime_low_h", "lifetime_high_h"):
+            row[key] = float(life[key].iloc[0]) if len(life) else float("nan")
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def select_strategy(table: pd.DataFrame, profile: str, metric: str, goal: str) -> dict:
+    """The recommended strategy: best ``metric`` on ``profile`` (ties: fewer switches,
+    then the longer lifetime), with the reason in words."""
+    col = f"{profile}_{metric}"
+    if col not in table.columns:
+        raise ValueError(f"deployment.selection: no metric {metric!r} for profile {profile!r}")
+    sign = -1.0 if goal == "max" else 1.0
+    ranked = table.assign(
+        _key=sign * table[col], _sw=table[f"{profile}_n_switches"], _life=-table["lifetime_h"]
+    ).sort_values(["_key", "_sw", "_life"], kind="mergesort")
+    best = ranked.iloc[0]
+    runner = ranked.iloc[1] if len(ranked) > 1 else None
+    reason = (
+        f"{best['strategy']}_{best['algorithm']} has the {goal} {metric} on profile {profile} "
+        f"({best[col]:.4g}"
+        + (
+            f" against {runner[col]:.4g} of the next, {runner['strategy']}_{runner['algorithm']}"
+            if runner is not None
+            else ""
+        )
+        + f"); steady-state bench deviation {best['plant_max_abs_pct']:.2f} %, "
+        f"{int(best['n_adjustments'])} adjustment(s), slowest switch settles in "
+        f"{best['max_switch_settling_s']:.0f} s, lifetime {best['lifetime_h']:.0f} h"
+    )
+    return {
+        "recommended": {"strategy": best["strategy"], "algorithm": best["algorithm"]},
+        "rule": {"profile": profile, "metric": metric, "goal": goal},
+        "value": float(best[col]),
+        "reason": reason,
+        "ranking": [
+            {"strategy": r["strategy"], "algorithm": r["algorithm"], metric: float(r[col])}
+            for _, r in ranked.iterrows()
+        ],
+    }

@@ -1,0 +1,153 @@
+"""Actuators of the operating variables: lag, rate limit, which ones a strategy may move.
+
+Each operating variable has a first-order actuator (time constant ``tau_s``, s), a rate
+limit (``rate_limit_per_s``, unit of the variable per s; None = unlimited), a dead time
+(``delay_s``) and ``adjustable``. The defaults are the virtual bench's dynamics
+(:class:`dmfcflow.bench.dynamics.DynamicsParameters`): heater 240 s, mixing reservoir
+20 s (after the feed-line transport delay), pump 1.5 s, mass-flow controller 1 s + 0.2 s.
+
+An adaptive strategy adjusts only the adjustable variables; the others are common to all
+sections. They are chosen in the first section (optimised jointly with its adjustable
+variables) and pinned in every later one (:class:`PinnedBounds`).
+
+Settling of a commanded change Delta (first order + rate limit r, ``tau dy/dt = u - y``
+with ``|dy/dt| <= r``): while ``|u - y| > r tau`` the output ramps at r, then it decays
+exponentially, so the time to come within a fraction eps of Delta is
+
+    t = delay + tau ln(1/eps)                                   if r tau >= |Delta|
+    t = delay + (|Delta| - r tau)/r + tau ln(r tau/(eps |Delta|))  if eps|Delta| < r tau < |Delta|
+    t = delay + (1 - eps)|Delta|/r                              if r tau <= eps |Delta|
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dmfcflow.model.quantities import OPERATING_POINT
+from dmfcflow.strategy.problems import DecisionBounds, StrategyError
+from dmfcflow.strategy.types import Strategy
+
+#: The variables of the "flows only" adaptive strategy (kind adaptive_flows).
+FLOWS: tuple[str, ...] = ("F_M_ccm", "F_A_sccm")
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """First-order actuator of one variable: tau (s), rate limit (unit/s), dead time (s)."""
+
+    name: str
+    tau_s: float
+    rate_limit_per_s: float | None = None
+    delay_s: float = 0.0
+    adjustable: bool = True
+
+    def __post_init__(self):
+        if not self.tau_s >= 0:
+            raise StrategyError(f"actuators.{self.name}.tau_s: need >= 0 s, got {self.tau_s}")
+        if self.rate_limit_per_s is not None and not self.rate_limit_per_s > 0:
+            raise StrategyError(
+                f"actuators.{self.name}.rate_limit_per_s: need > 0 or null, "
+                f"got {self.rate_limit_per_s}"
+            )
+
+    def settling_time_s(self, delta: float, fraction: float = 0.9) -> float:
+        """Time (s) to cover ``fraction`` of a commanded change ``delta`` (module docstring)."""
+        size = abs(float(delta))
+        if size == 0.0:
+            return 0.0
+        eps = 1.0 - fraction
+        tau, r = self.tau_s, self.rate_limit_per_s
+        if r is None or r * tau >= size:
+            return self.delay_s + tau * math.log(1.0 / eps)
+        if r * tau <= eps * size:
+            return self.delay_s + (1.0 - eps) * size / r
+        return self.delay_s + (size - r * tau) / r + tau * math.log(r * tau / (eps * size))
+
+
+@dataclass(frozen=True)
+class Actuators:
+    """One :class:`Actuator` per operating variable, in the order of OPERATING_POINT."""
+
+    items: tuple[Actuator, ...] = field(default_factory=tuple)
+
+    @classmethod
+    def from_mapping(cls, spec: Mapping) -> Actuators:
+        """From the config section ``actuators: {T_K: {tau_s, rate_limit_per_s, ...}, ...}``."""
+        missing = [name for name in OPERATING_POINT if name not in spec]
+        if missing:
+            raise StrategyError(f"actuators: missing {', '.join(missing)}")
+        items = []
+        for name in OPERATING_POINT:
+            s = spec[name]
+            rate = s.get("rate_limit_per_s")
+            items.append(
+                Actuator(
+                    name,
+                    float(s["tau_s"]),
+                    None if rate is None else float(rate),
+                    float(s.get("delay_s", 0.0)),
+                    bool(s.get("adjustable", True)),
+                )
+            )
+        return cls(tuple(items))
+
+    def __getitem__(self, name: str) -> Actuator:
+        return self.items[OPERATING_POINT.index(name)]
+
+    @property
+    def adjustable(self) -> tuple[str, ...]:
+        return tuple(a.name for a in self.items if a.adjustable)
+
+
+class PinnedBounds(DecisionBounds):
+    """Decision bounds whose ``clip`` also pins some columns to fixed values."""
+
+    def __init__(self, bounds: DecisionBounds, pinned: Mapping[int, float]):
+        super().__init__(bounds.xl, bounds.xu)
+        object.__setattr__(self, "pinned", dict(pinned))
+
+    def clip(self, X):
+        X = np.array(super().clip(X), dtype=float)
+        for col, value in self.pinned.items():
+            X[..., col] = value
+        return X
+
+
+def pin_fixed(bounds: DecisionBounds, x, adjustable) -> DecisionBounds:
+    """``bounds`` with every variable not in ``adjustable`` pinned at its value in ``x``."""
+    pinned = {i: float(x[i]) for i, n in enumerate(OPERATING_POINT) if n not in adjustable}
+    return PinnedBounds(bounds, pinned) if pinned else bounds
+
+
+def switch_table(strategy: Strategy, actuators: Actuators, fraction: float = 0.9) -> list[dict]:
+    """Per adjustment and variable: the change and its analytic settling time (s)."""
+    rows = []
+    for k in range(1, len(strategy.sections)):
+        before = strategy.sections[k - 1].point.as_dict()
+        after = strategy.sections[k].point.as_dict()
+        for name in OPERATING_POINT:
+            delta = after[name] - before[name]
+            act = actuators[name]
+            rows.append(
+                {
+                    "strategy": strategy.kind,
+                    "algorithm": strategy.algorithm,
+                    "switch": k,
+                    "j_switch_A_cm2": strategy.sections[k].j_start_A_cm2,
+                    "variable": name,
+                    "before": before[name],
+                    "after": after[name],
+                    "change": delta,
+                    "moves": bool(abs(delta) > 1e-9 * max(1.0, abs(before[name]))),
+                    "tau_s": act.tau_s,
+                    "rate_limit_per_s": act.rate_limit_per_s,
+                    f"settling_{int(round(100 * fraction))}_s": act.settling_time_s(
+                        delta, fraction
+                    ),
+                }
+            )
+    return rows

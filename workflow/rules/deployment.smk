@@ -1,0 +1,211 @@
+# Stage 8: from strategy to controller (docs/deployment.md). Model uncertainty (run-level
+# bootstrap + validation mismatch) for the robust strategies, controller schedules with
+# hysteresis, load cycles on the bench dynamics, the recommended strategy per scenario
+# and the lifetime under degradation. Included before strategy.smk: the solve rule takes
+# its uncertainty inputs from the helpers below.
+
+DYNAMICS_DIR = "results/dynamics/{scenario}"
+SCHEDULE_DIR = "results/schedule/{scenario}"
+LIFETIME_DIR = "results/lifetime/{scenario}"
+PROFILES = list(config["load_profiles"])
+COMPARED = list(config["deployment"]["compared"])
+
+
+wildcard_constraints:
+    profile="|".join(PROFILES),
+
+
+def manual_margin(scenario):
+    """A scenario with margin_pct > 0 is held with that manual margin, not robustly."""
+    return config["scenarios"][scenario].get("margin_pct", 0.0) > 0
+
+
+def uncertainty_inputs(w):
+    if manual_margin(w.scenario):
+        return {}
+    return {"ensemble": "results/fit/ensemble.csv", "mismatch": "results/fit/mismatch.json"}
+
+
+def robustness_params(scenario):
+    if manual_margin(scenario):
+        return {"confidence": None}
+    return {"confidence": config["robustness"]["confidence"]}
+
+
+def adjustable_params(kind):
+    """The adjustable variables (config actuators.*.adjustable) of the adaptive kinds."""
+    if kind == "regular":
+        return None
+    return [k for k, a in config["actuators"].items() if a["adjustable"]]
+
+
+def scenario_profile(scenario):
+    return config["scenarios"][scenario].get(
+        "load_profile", config["deployment"]["default_profile"]
+    )
+
+
+def strategy_files(w, kinds=KINDS):
+    return expand(
+        "results/strategy/{scenario}/{kind}_{algorithm}.json",
+        scenario=w.scenario,
+        kind=kinds,
+        algorithm=ALGORITHMS,
+    )
+
+
+def schedule_files(kinds, scenario="{{scenario}}", ext="json"):
+    return expand(
+        f"results/schedule/{scenario}/{{kind}}_{{algorithm}}/schedule.{ext}",
+        kind=kinds,
+        algorithm=ALGORITHMS,
+    )
+
+
+rule fit_uncertainty:
+    input:
+        compensated="results/preprocess/polarization_compensated.csv",
+        fitted="results/fit/coefficients.csv",
+        residuals="results/fit/residuals.csv",
+    output:
+        ensemble="results/fit/ensemble.csv",
+        intervals="results/fit/coefficient_intervals.csv",
+        mismatch="results/fit/mismatch.json",
+    log:
+        "logs/fit/fit_uncertainty.log",
+    benchmark:
+        "logs/fit/fit_uncertainty.benchmark.tsv"
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        robustness=config["robustness"],
+        train_purposes=config["fit"]["train_purposes"],
+        max_nfev=config["fit"]["max_nfev"],
+        V_th_V=config["model"]["V_th_V"],
+    script:
+        "../scripts/fit_uncertainty.py"
+
+
+rule deployment_schedule:
+    input:
+        unpack(uncertainty_inputs),
+        coefficients=ACTIVE_COEFFICIENTS,
+        strategies=strategy_files,
+    output:
+        schedules=schedule_files(KINDS, ext="csv"),
+        documents=schedule_files(KINDS, ext="json"),
+        switches=f"{SCHEDULE_DIR}/switches.csv",
+        band=f"{SCHEDULE_DIR}/prediction_band.csv",
+        figure=report(
+            f"{SCHEDULE_DIR}/schedule.png",
+            caption="../report/deployment_schedule.rst",
+            category="8 Deployment",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/deployment/{scenario}/schedule.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        schedule=config["schedule"],
+        actuators=config["actuators"],
+        robustness=lambda w: robustness_params(w.scenario),
+        settle_fraction=config["deployment"]["settle_fraction"],
+    script:
+        "../scripts/deployment_schedule.py"
+
+
+rule deployment_dynamics:
+    input:
+        schedules=lambda w: schedule_files(COMPARED, scenario=w.scenario),
+        bench=BENCH_PARAMETERS,
+        crossover="results/fit/crossover.json",
+        cell=raw_file("cell", "yaml"),
+    output:
+        series=f"{DYNAMICS_DIR}/{{profile}}.csv",
+        metrics=f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
+        figure=report(
+            f"{DYNAMICS_DIR}/{{profile}}.png",
+            caption="../report/deployment_dynamics.rst",
+            category="8 Deployment",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/deployment/{scenario}/dynamics_{profile}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        profile=lambda w: config["load_profiles"][w.profile],
+        scenario=lambda w: config["scenarios"][w.scenario],
+        actuators=config["actuators"],
+        LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
+        degradation_h=config["degradation"]["reference_time_h"],
+    script:
+        "../scripts/deployment_dynamics.py"
+
+
+rule deployment_lifetime:
+    input:
+        unpack(uncertainty_inputs),
+        coefficients=ACTIVE_COEFFICIENTS,
+        strategies=lambda w: strategy_files(w, COMPARED),
+        degradation="results/preprocess/degradation_summary.json",
+    output:
+        table=f"{LIFETIME_DIR}/lifetime.csv",
+        replanned=f"{LIFETIME_DIR}/replanned.json",
+        figure=report(
+            f"{LIFETIME_DIR}/lifetime.png",
+            caption="../report/deployment_lifetime.rst",
+            category="8 Deployment",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/deployment/{scenario}/lifetime.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenario=lambda w: config["scenarios"][w.scenario],
+        bounds=config["bounds"],
+        optimisation={
+            k: config["optimisation"][k]
+            for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts", "w1", "w2")
+        },
+        robustness=lambda w: robustness_params(w.scenario),
+        lifetime=config["lifetime"],
+        reference_time_h=config["degradation"]["reference_time_h"],
+        adjustable=adjustable_params("adaptive"),
+    script:
+        "../scripts/deployment_lifetime.py"
+
+
+rule deployment_select:
+    input:
+        metrics=lambda w: expand(
+            f"{DYNAMICS_DIR}/{{profile}}_metrics.csv", scenario=w.scenario, profile=PROFILES
+        ),
+        switches=f"{SCHEDULE_DIR}/switches.csv",
+        plant="results/strategy/{scenario}/plant_check.csv",
+        strategies=lambda w: strategy_files(w, COMPARED),
+        lifetime=f"{LIFETIME_DIR}/lifetime.csv",
+    output:
+        selection=f"{DYNAMICS_DIR}/selection.json",
+        table=f"{DYNAMICS_DIR}/deployment.csv",
+    log:
+        "logs/deployment/{scenario}/select.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        profiles=PROFILES,
+        profile=lambda w: scenario_profile(w.scenario),
+        selection=config["deployment"]["selection"],
+    script:
+        "../scripts/deployment_select.py"
+
+
+STAGE_TARGETS["deployment"] = [
+    "results/fit/coefficient_intervals.csv",
+    *expand(f"{DYNAMICS_DIR}/selection.json", scenario=SCENARIOS),
+    *expand(f"{SCHEDULE_DIR}/schedule.png", scenario=SCENARIOS),
+    *expand(f"{DYNAMICS_DIR}/{{profile}}.png", scenario=SCENARIOS, profile=PROFILES),
+    *expand(f"{LIFETIME_DIR}/lifetime.png", scenario=SCENARIOS),
+]
