@@ -44,3 +44,29 @@ def bench_truth_file(wildcards):
     """The virtual bench's truth file, when the raw data come from the bench."""
     path = RAW_DIR / "bench_truth.json"
     return [str(path)] if path.exists() else []
+
+
+# Robust strategies (workflow/rules/deployment.smk, docs/deployment.md): the uncertainty
+# inputs and settings of the jobs that solve or evaluate them.
+def manual_margin(scenario):
+    """A scenario with margin_pct > 0 is held with that manual margin, not robustly."""
+    return config["scenarios"][scenario].get("margin_pct", 0.0) > 0
+
+
+def uncertainty_inputs(w):
+    if manual_margin(w.scenario):
+        return {}
+    return {"ensemble": "results/fit/ensemble.csv", "mismatch": "results/fit/mismatch.json"}
+
+
+def robustness_params(scenario):
+    if manual_margin(scenario):
+        return {"confidence": None}
+    return {"confidence": config["robustness"]["confidence"]}
+
+
+def adjustable_params(kind):
+    """The adjustable variables (config actuators.*.adjustable) of the adaptive kinds."""
+    if kind == "regular":
+        return None
+    return [k for k, a in config["actuators"].items() if a["adjustable"]]

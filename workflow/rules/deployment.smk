@@ -1,8 +1,8 @@
 # Stage 8: from strategy to controller (docs/deployment.md). Model uncertainty (run-level
 # bootstrap + validation mismatch) for the robust strategies, controller schedules with
 # hysteresis, load cycles on the bench dynamics, the recommended strategy per scenario
-# and the lifetime under degradation. Included before strategy.smk: the solve rule takes
-# its uncertainty inputs from the helpers below.
+# and the lifetime under degradation. The robust solve's inputs come from the helpers
+# uncertainty_inputs / robustness_params in common.smk.
 
 DYNAMICS_DIR = "results/dynamics/{scenario}"
 SCHEDULE_DIR = "results/schedule/{scenario}"
@@ -13,30 +13,6 @@ COMPARED = list(config["deployment"]["compared"])
 
 wildcard_constraints:
     profile="|".join(PROFILES),
-
-
-def manual_margin(scenario):
-    """A scenario with margin_pct > 0 is held with that manual margin, not robustly."""
-    return config["scenarios"][scenario].get("margin_pct", 0.0) > 0
-
-
-def uncertainty_inputs(w):
-    if manual_margin(w.scenario):
-        return {}
-    return {"ensemble": "results/fit/ensemble.csv", "mismatch": "results/fit/mismatch.json"}
-
-
-def robustness_params(scenario):
-    if manual_margin(scenario):
-        return {"confidence": None}
-    return {"confidence": config["robustness"]["confidence"]}
-
-
-def adjustable_params(kind):
-    """The adjustable variables (config actuators.*.adjustable) of the adaptive kinds."""
-    if kind == "regular":
-        return None
-    return [k for k, a in config["actuators"].items() if a["adjustable"]]
 
 
 def scenario_profile(scenario):

@@ -25,7 +25,7 @@ rule strategy_solve:
         # the eq. 2 weights reach the adaptive jobs only, so editing them reruns no regular solve
         weights=lambda w: (
             {k: config["optimisation"][k] for k in ("w1", "w2")}
-            if w.kind == "adaptive"
+            if w.kind != "regular"
             else {}
         ),
         scenario=lambda w: config["scenarios"][w.scenario],

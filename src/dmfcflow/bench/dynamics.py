@@ -137,9 +137,10 @@ def actuator_response(
 ) -> np.ndarray:
     """Output of a first-order actuator ``tau dy/dt = u(t - delay) - y`` with ``|dy/dt| <= r``.
 
-    ``u`` is the commanded value at the sample times ``t_s`` (held between samples); the
-    exact zero-order-hold step ``y += (1 - exp(-dt/tau)) (u - y)`` is clipped to ``r dt``.
-    ``y0`` (default u[0]) is the output before the first sample.
+    ``u`` is the commanded value at the sample times ``t_s``, held until the next sample
+    (zero-order hold), so the step ``y[k] = y[k-1] + (1 - exp(-dt/tau)) (u[k-1] - y[k-1])``
+    is exact; with a rate limit it is clipped to ``r dt``. The dead time is applied on the
+    sample grid (rounded up to whole samples). ``y0`` (default u[0]) is the initial output.
     """
     t = np.asarray(t_s, dtype=float)
     u = np.asarray(u, dtype=float)
@@ -149,15 +150,17 @@ def actuator_response(
     y = np.empty_like(u)
     prev = float(u[0] if y0 is None else y0)
     t_prev = t[0]
+    held = u[0]
     for k in range(u.size):
         dt = t[k] - t_prev
         a = 1.0 - np.exp(-dt / tau_s) if tau_s > 0 else 1.0
-        step = a * (u[k] - prev)
+        step = a * (held - prev)
         if rate_limit_per_s is not None:
             step = float(np.clip(step, -rate_limit_per_s * dt, rate_limit_per_s * dt))
         prev = prev + step
         y[k] = prev
         t_prev = t[k]
+        held = u[k]
     return y
 
 
