@@ -1,6 +1,6 @@
 """Hours until every compared strategy leaves its band under the measured degradation,
 the band edges against operating hours, and the robust adaptive strategy re-planned at
-the age it leaves its band."""
+its expected lifetime (the nominal voltage leaves the band)."""
 
 import json
 from pathlib import Path
@@ -29,26 +29,28 @@ def main(snakemake):
             snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
         )
 
-    def band_fn_of(_strategy, fn=nominal):
+    def band_fn(X, j):
         if unc is None:
-            return lambda X, j: (fn(X, j), fn(X, j))
-        return lambda X, j: unc.band(X, j, fn)[1:]
+            V = nominal(X, j)
+            return V, V
+        return unc.band(X, j, nominal)[1:]
 
     strategies = [Strategy.from_json(f) for f in snakemake.input.strategies]
-    rates = degradation_rate(json.loads(Path(snakemake.input.degradation).read_text()),
-                             p.lifetime["confidence"])
-    rows = lifetime_rows(strategies, band_fn_of, rates, p.lifetime["max_h"])
+    degradation = json.loads(Path(snakemake.input.degradation).read_text())
+    rates = degradation_rate(degradation, p.lifetime["confidence"])
+    rows = lifetime_rows(strategies, band_fn, nominal, rates, p.lifetime["max_h"])
     for r in rows:
         r["reference_time_h"] = p.reference_time_h
     write_csv(pd.DataFrame(rows), snakemake.output.table)
-    savefig(
-        plot_lifetime(edge_history(rows, p.lifetime["max_h"]), scenario.V_set_V,
-                      scenario.band_pct, f"{scenario.name}: band edges under degradation"),
-        snakemake.output.figure,
-    )
-    # re-plan the robust adaptive strategy of the first algorithm at the age it leaves
+    # the figure spans 1.5 x the longest expected lifetime (at least 10 h)
+    horizon = max(10.0, 1.5 * max(r["lifetime_nominal_h"] for r in rows))
+    history = edge_history(rows, min(horizon, p.lifetime["max_h"]))
+    title = f"{scenario.name}: band edges under degradation"
+    savefig(plot_lifetime(history, scenario.V_set_V, scenario.band_pct, title),
+            snakemake.output.figure)
+    # re-plan the robust adaptive strategy (first algorithm) at its expected lifetime
     base = next(r for r in rows if r["strategy"] == REPLANNED_KIND)
-    age_h = base["lifetime_h"]
+    age_h = base["lifetime_nominal_h"]
     aged = shifted(nominal, rates[0] * age_h)
     opt = dict(p.optimisation)
     weights = {k: opt.pop(k) for k in ("w1", "w2")}

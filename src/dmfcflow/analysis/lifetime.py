@@ -9,8 +9,10 @@ curve) move down at r and the strategy leaves the band when its lowest edge reac
 
     t_leave = t_ref + min_j (V_lo(j) - V_set (1 - band)) / r          (0 if already out)
 
-The interval uses ``r -+ z se`` (normal, level ``confidence``). The re-planned strategy is
-the same kind solved again on the model shifted by ``-r (t_leave - t_ref)``.
+The interval uses ``r -+ z se`` (normal, level ``confidence``). A robust strategy sits on
+the band edge at the confidence, so its band lifetime is short; ``lifetime_nominal_h`` is
+when the expected (nominal) voltage leaves the band. The re-planned strategy is the robust
+adaptive kind solved again on the model shifted by ``-r t`` at that expected lifetime.
 """
 
 from __future__ import annotations
@@ -56,17 +58,23 @@ def hours_to_leave(V_low_V: float, V_set_V: float, band_pct: float, rate_V_h: fl
 
 
 def lifetime_rows(
-    strategies: list[Strategy], band_fn_of, rates: tuple[float, float, float], max_h: float
+    strategies: list[Strategy],
+    band_fn,
+    nominal: VoltageFn,
+    rates: tuple[float, float, float],
+    max_h: float,
 ) -> list[dict]:
     """One row per strategy: edges (V), hours to leave the band at the rate and its interval.
 
-    ``band_fn_of(strategy)`` returns ``band_fn(X, j) -> (V_lo, V_hi)`` for that strategy.
+    ``band_fn(X, j) -> (V_lo, V_hi)`` is the prediction band; ``lifetime_nominal_h`` is
+    when the nominal model's curve (the expected voltage) leaves the band.
     """
     rate, low, high = rates
     rows = []
     for s in strategies:
         sc = s.scenario
-        V_lo, V_hi = strategy_edges(s, band_fn_of(s))
+        V_lo, V_hi = strategy_edges(s, band_fn)
+        V_nom_lo, _ = strategy_edges(s, lambda X, j: (nominal(X, j), nominal(X, j)))
         rows.append(
             {
                 "strategy": s.kind,
@@ -80,6 +88,10 @@ def lifetime_rows(
                 # the faster rate gives the shorter life
                 "lifetime_low_h": hours_to_leave(V_lo, sc.V_set_V, sc.band_pct, high, max_h),
                 "lifetime_high_h": hours_to_leave(V_lo, sc.V_set_V, sc.band_pct, low, max_h),
+                "V_low_nominal_V": V_nom_lo,
+                "lifetime_nominal_h": hours_to_leave(
+                    V_nom_lo, sc.V_set_V, sc.band_pct, rate, max_h
+                ),
             }
         )
     return rows

@@ -48,6 +48,17 @@ def plot_schedules(schedules: dict[str, list[ScheduleRow]], j_range, title: str 
     return fig
 
 
+def _style(name: str, names: list[str]) -> dict:
+    """One colour per strategy kind, one line style per algorithm (labels kind_algorithm)."""
+    kinds = list(dict.fromkeys(n.rsplit("_", 1)[0] for n in names))
+    algorithms = list(dict.fromkeys(n.rsplit("_", 1)[-1] for n in names))
+    kind, algorithm = name.rsplit("_", 1)
+    return {
+        "color": f"C{kinds.index(kind) % 10}",
+        "ls": ("-", "--", ":", "-.")[algorithms.index(algorithm) % 4],
+    }
+
+
 def plot_load_cycle(series: pd.DataFrame, V_set_V: float, band_pct: float, title: str = ""):
     """V(t), j(t) and the effective set-points of every strategy on one profile."""
     fig, axes = plt.subplots(6, 1, figsize=(10, 13), sharex=True)
@@ -57,9 +68,10 @@ def plot_load_cycle(series: pd.DataFrame, V_set_V: float, band_pct: float, title
     lo, hi = V_set_V * (1 - band_pct / 100), V_set_V * (1 + band_pct / 100)
     axes[1].axhspan(lo, hi, color="0.9", label=f"band +-{band_pct:g} %")
     for name, grp in series.groupby("label", sort=False):
-        axes[1].plot(grp["t_s"], grp["V_V"], lw=1, label=name)
+        style = _style(name, list(dict.fromkeys(series["label"])))
+        axes[1].plot(grp["t_s"], grp["V_V"], lw=1, label=name, **style)
         for ax, var in zip(axes[2:], OPERATING_POINT, strict=True):
-            ax.plot(grp["t_s"], grp[f"{var}_eff"], lw=1)
+            ax.plot(grp["t_s"], grp[f"{var}_eff"], lw=1, **style)
     axes[1].set_ylabel("V (V)")
     axes[1].legend(fontsize=6, ncol=2)
     for ax, var in zip(axes[2:], OPERATING_POINT, strict=True):
@@ -71,11 +83,13 @@ def plot_load_cycle(series: pd.DataFrame, V_set_V: float, band_pct: float, title
 
 
 def plot_lifetime(edges: pd.DataFrame, V_set_V: float, band_pct: float, title: str = ""):
-    """Lower and upper band edges (worst over j) of every strategy against operating hours."""
+    """Lowest (thick) and highest (thin) band edge of every strategy against operating hours."""
     fig, ax = plt.subplots(figsize=(8, 5))
+    names = list(dict.fromkeys(edges["label"]))
     for name, grp in edges.groupby("label", sort=False):
-        line = ax.plot(grp["t_h"], grp["V_low_V"], lw=1, label=name)[0]
-        ax.plot(grp["t_h"], grp["V_high_V"], lw=1, ls="--", color=line.get_color())
+        style = _style(name, names)
+        ax.plot(grp["t_h"], grp["V_low_V"], lw=1.2, label=name, **style)
+        ax.plot(grp["t_h"], grp["V_high_V"], lw=0.8, alpha=0.6, **style)
     for bound in (1 - band_pct / 100, 1 + band_pct / 100):
         ax.axhline(V_set_V * bound, color="k", lw=0.8)
     ax.set_xlabel("operating hours (h)")
