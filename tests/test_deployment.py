@@ -152,7 +152,9 @@ def test_load_cycle_metrics_count_band_time_and_excursions():
 
 
 def test_load_profiles_of_every_kind(tmp_path):
-    steps = load_profile("s", {"kind": "steps", "levels_A_cm2": [0.02, 0.05], "dwell_s": 10}, (0, 1))
+    steps = load_profile(
+        "s", {"kind": "steps", "levels_A_cm2": [0.02, 0.05], "dwell_s": 10}, (0, 1)
+    )
     assert steps["j_A_cm2"].tolist() == [0.02] * 10 + [0.05] * 10
     ramps = load_profile("r", {"kind": "ramps", "points": [[0, 0.02], [10, 0.04]]}, (0, 1))
     assert ramps["j_A_cm2"].iloc[5] == pytest.approx(0.03)
@@ -215,7 +217,9 @@ def test_infeasible_robust_band_is_reported_at_confidence():
 
 def test_flows_only_strategy_keeps_temperature_and_concentration_common():
     settings = dict(pop_size=20, n_gen=15, seed=2, j_grid_points=21, restarts=1)
-    free = solve_strategy("adaptive", SCENARIO, toy_voltage, BOUNDS, "GA", **settings, w1=1, w2=0.01)
+    free = solve_strategy(
+        "adaptive", SCENARIO, toy_voltage, BOUNDS, "GA", **settings, w1=1, w2=0.01
+    )
     flows = solve_strategy(
         "adaptive_flows", SCENARIO, toy_voltage, BOUNDS, "GA", **settings, w1=1, w2=0.01
     )

@@ -129,6 +129,16 @@ def workdir(tmp_path_factory):
     (d / "results/model").mkdir(parents=True)
     table = pd.DataFrame({"name": list(p.as_dict()), "value": list(p.as_dict().values())})
     table.to_csv(d / "results/model/coefficients.csv", index=False, float_format="%.12g")
+    # the uncertainty of the robust kinds (rule fit_uncertainty is not in this workflow):
+    # members offset by -2..+2 mV, a 5 mV mismatch
+    (d / "results/fit").mkdir(parents=True)
+    members = [p] + [p.replace(k4=p["k4"] + dV) for dV in (-0.002, -0.001, 0.001, 0.002)]
+    rows = [
+        {"member": "fitted" if i == 0 else f"b{i - 1:03d}", **m.as_dict()}
+        for i, m in enumerate(members)
+    ]
+    pd.DataFrame(rows).to_csv(d / "results/fit/ensemble.csv", index=False, float_format="%.17g")
+    (d / "results/fit/mismatch.json").write_text('{"quantile_abs_V": 0.005}')
     _snakemake(d)
     return d
 
@@ -168,8 +178,7 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
             "strategy_certify",
             "strategy_curves",
             "strategy_plant_check",
-            "strategy_solve",
-            "strategy_solve",
+            *["strategy_solve"] * 4,  # regular, adaptive, adaptive_nominal, adaptive_flows
             "strategy_summary",
         ]
     )
@@ -190,6 +199,6 @@ def test_editing_the_adaptive_weights_reruns_no_regular_solve(workdir):
     finally:
         cfg_path.write_text(original)
     solves = [w for r, w in jobs if r == "strategy_solve"]
-    assert len(solves) == 2  # adaptive GA of both scenarios
+    assert len(solves) == 6  # the three adaptive kinds (GA) of both scenarios
     assert all("kind=adaptive" in w for w in solves), solves
     assert "strategy_certify" in {r for r, _ in jobs}  # the reference uses w1 too

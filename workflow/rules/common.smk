@@ -56,7 +56,10 @@ def manual_margin(scenario):
 def uncertainty_inputs(w):
     if manual_margin(w.scenario):
         return {}
-    return {"ensemble": "results/fit/ensemble.csv", "mismatch": "results/fit/mismatch.json"}
+    return {
+        "ensemble": "results/fit/ensemble.csv",
+        "mismatch": "results/fit/mismatch.json",
+    }
 
 
 def robustness_params(scenario):
@@ -70,3 +73,25 @@ def adjustable_params(kind):
     if kind == "regular":
         return None
     return [k for k, a in config["actuators"].items() if a["adjustable"]]
+
+
+def scenario_profile(scenario):
+    own = config["scenarios"][scenario].get("load_profile")
+    return own or config["deployment"]["default_profile"]
+
+
+def strategy_files(w, kinds=KINDS):
+    return expand(
+        "results/strategy/{scenario}/{kind}_{algorithm}.json",
+        scenario=w.scenario,
+        kind=kinds,
+        algorithm=ALGORITHMS,
+    )
+
+
+def schedule_files(kinds, scenario="{{scenario}}", ext="json"):
+    return expand(
+        f"results/schedule/{scenario}/{{kind}}_{{algorithm}}/schedule.{ext}",
+        kind=kinds,
+        algorithm=ALGORITHMS,
+    )

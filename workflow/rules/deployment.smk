@@ -15,29 +15,6 @@ wildcard_constraints:
     profile="|".join(PROFILES),
 
 
-def scenario_profile(scenario):
-    return config["scenarios"][scenario].get(
-        "load_profile", config["deployment"]["default_profile"]
-    )
-
-
-def strategy_files(w, kinds=KINDS):
-    return expand(
-        "results/strategy/{scenario}/{kind}_{algorithm}.json",
-        scenario=w.scenario,
-        kind=kinds,
-        algorithm=ALGORITHMS,
-    )
-
-
-def schedule_files(kinds, scenario="{{scenario}}", ext="json"):
-    return expand(
-        f"results/schedule/{scenario}/{{kind}}_{{algorithm}}/schedule.{ext}",
-        kind=kinds,
-        algorithm=ALGORITHMS,
-    )
-
-
 rule fit_uncertainty:
     input:
         compensated="results/preprocess/polarization_compensated.csv",
@@ -144,7 +121,15 @@ rule deployment_lifetime:
         bounds=config["bounds"],
         optimisation={
             k: config["optimisation"][k]
-            for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts", "w1", "w2")
+            for k in (
+                "seed",
+                "pop_size",
+                "n_gen",
+                "j_grid_points",
+                "restarts",
+                "w1",
+                "w2",
+            )
         },
         robustness=lambda w: robustness_params(w.scenario),
         lifetime=config["lifetime"],
@@ -157,7 +142,9 @@ rule deployment_lifetime:
 rule deployment_select:
     input:
         metrics=lambda w: expand(
-            f"{DYNAMICS_DIR}/{{profile}}_metrics.csv", scenario=w.scenario, profile=PROFILES
+            f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
+            scenario=w.scenario,
+            profile=PROFILES,
         ),
         switches=f"{SCHEDULE_DIR}/switches.csv",
         plant="results/strategy/{scenario}/plant_check.csv",

@@ -366,7 +366,8 @@ properties:
             +-(band_pct - margin_pct) on the nominal model instead of the robust prediction
             band (robustness.*); results are reported against band_pct.
         load_profile:
-          type: string
+          type: [string, "null"]
+          default: null
           description: >-
             Load profile (a key of load_profiles) of this scenario's load-cycle simulation
             and strategy selection; default deployment.default_profile.
@@ -574,8 +575,8 @@ properties:
         exclusiveMaximum: 1
         default: 0.95
         description: >-
-          Level q: the ensemble's central q interval plus the q quantile of the validation
-          |residual| must lie in the band.
+          Level q: the ensemble's central q interval widened by the q quantile of the absolute
+          validation residual must lie in the band.
 
   actuators:
     type: object
@@ -591,10 +592,22 @@ properties:
       F_M_ccm: {tau_s: 1.5, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
       F_A_sccm: {tau_s: 1.0, rate_limit_per_s: null, delay_s: 0.2, adjustable: true}
     properties:
-      T_K: {$ref: "#/definitions/actuator"}
-      C_M_mol_L: {$ref: "#/definitions/actuator"}
-      F_M_ccm: {$ref: "#/definitions/actuator"}
-      F_A_sccm: {$ref: "#/definitions/actuator"}
+      T_K:
+        $ref: "#/definitions/actuator"
+        description: Heater and temperature controller (bench tau_T_s).
+        default: {tau_s: 240.0, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
+      C_M_mol_L:
+        $ref: "#/definitions/actuator"
+        description: Feed mixing reservoir (bench tau_C_M_s; delay = feed_volume_cm3 / F_M).
+        default: {tau_s: 20.0, rate_limit_per_s: null, delay_s: 20.0, adjustable: true}
+      F_M_ccm:
+        $ref: "#/definitions/actuator"
+        description: Peristaltic feed pump (bench tau_F_M_s).
+        default: {tau_s: 1.5, rate_limit_per_s: null, delay_s: 0.0, adjustable: true}
+      F_A_sccm:
+        $ref: "#/definitions/actuator"
+        description: Air mass-flow controller (bench tau_F_A_s, delay_F_A_s).
+        default: {tau_s: 1.0, rate_limit_per_s: null, delay_s: 0.2, adjustable: true}
 
   schedule:
     type: object

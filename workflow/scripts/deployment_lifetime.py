@@ -46,8 +46,9 @@ def main(snakemake):
     horizon = max(10.0, 1.5 * max(r["lifetime_nominal_h"] for r in rows))
     history = edge_history(rows, min(horizon, p.lifetime["max_h"]))
     title = f"{scenario.name}: band edges under degradation"
-    savefig(plot_lifetime(history, scenario.V_set_V, scenario.band_pct, title),
-            snakemake.output.figure)
+    savefig(
+        plot_lifetime(history, scenario.V_set_V, scenario.band_pct, title), snakemake.output.figure
+    )
     # re-plan the robust adaptive strategy (first algorithm) at its expected lifetime
     base = next(r for r in rows if r["strategy"] == REPLANNED_KIND)
     age_h = base["lifetime_nominal_h"]
@@ -56,8 +57,15 @@ def main(snakemake):
     weights = {k: opt.pop(k) for k in ("w1", "w2")}
     fn = robust_voltage_fn(aged, unc, scenario.V_set_V) if unc is not None else aged
     replanned = solve_strategy(
-        REPLANNED_KIND, scenario, fn, bounds, base["algorithm"], **opt, **weights,
-        adjustable=p.adjustable, coefficients_sha256=coefficients_digest(coefficients),
+        REPLANNED_KIND,
+        scenario,
+        fn,
+        bounds,
+        base["algorithm"],
+        **opt,
+        **weights,
+        adjustable=p.adjustable,
+        coefficients_sha256=coefficients_digest(coefficients),
     )
     replanned = finish(replanned, REPLANNED_KIND, aged, unc, unc is not None)
     write_json(

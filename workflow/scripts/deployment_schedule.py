@@ -34,7 +34,9 @@ def main(snakemake):
         schedules[name] = rows
         switches += switch_table(strategy, actuators, p.settle_fraction)
         if unc is not None:
-            bands += band_rows(strategy, nominal, unc, strategy.scenario.j_grid(strategy.j_grid_points or 81))
+            bands += band_rows(
+                strategy, nominal, unc, strategy.scenario.j_grid(strategy.j_grid_points or 81)
+            )
     write_csv(pd.DataFrame(switches), snakemake.output.switches)
     write_csv(pd.DataFrame(bands), snakemake.output.band)
     sc = next(iter(strategies.values())).scenario

@@ -1,6 +1,5 @@
 """The deployment table of one scenario and the recommended strategy (selection.json)."""
 
-import json
 from pathlib import Path
 
 import pandas as pd

@@ -35,9 +35,7 @@ def main(snakemake):
     log.info("bootstrap: %d members in %.1f s", len(members), time.perf_counter() - t0)
     # full precision: the robust band is the spread of the members around "fitted"
     write_csv(ensemble_table(fitted, members), snakemake.output.ensemble, "%.17g")
-    write_csv(
-        coefficient_intervals(fitted, members, rob["confidence"]), snakemake.output.intervals
-    )
+    write_csv(coefficient_intervals(fitted, members, rob["confidence"]), snakemake.output.intervals)
     mismatch = validation_mismatch(pd.read_csv(snakemake.input.residuals), rob["confidence"])
     write_json(mismatch, snakemake.output.mismatch)
 

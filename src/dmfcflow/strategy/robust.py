@@ -5,7 +5,8 @@ The uncertainty of the identified model is a bootstrap ensemble of coefficient s
 validation runs (V). At an operating point x and current density j the *prediction
 band* is
 
-    V_lo = V_nom + Q_{(1-q)/2}(V_i - V_fit) - delta,   V_hi = V_nom + Q_{(1+q)/2}(V_i - V_fit) + delta
+    V_lo = V_nom + Q_{(1-q)/2}(V_i - V_fit) - delta
+    V_hi = V_nom + Q_{(1+q)/2}(V_i - V_fit) + delta
 
 with V_nom the active model, V_i the ensemble members, V_fit the fitted set they were
 refitted around, q = ``robustness.confidence`` and delta the mismatch quantile. The

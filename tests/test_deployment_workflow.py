@@ -1,0 +1,74 @@
+"""Done-when check of the deployment layer on the bench (workflow tier).
+
+With the default config, no strategy that the outputs call "within band" may leave its
+band in the steady-state plant check on the bench: every shipped scenario plus one at
++-10 %. Runs Snakemake on a copy of the workflow up to the plant checks.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from dmfcflow.strategy import Strategy
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.workflow
+
+EXTRA_SCENARIO = {"V_set_V": 0.30, "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06, "band_pct": 10.0}
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    d = tmp_path_factory.mktemp("deployment_wf")
+    for name in ("Snakefile", "pyproject.toml"):
+        shutil.copy(ROOT / name, d)
+    for folder in ("workflow", "config", "data"):
+        shutil.copytree(ROOT / folder, d / folder)
+    extra = d / "config" / "extra.yaml"
+    extra.write_text(yaml.safe_dump({"scenarios": {"pm10": EXTRA_SCENARIO}}))
+    scenarios = [*yaml.safe_load((ROOT / "config/config.yaml").read_text())["scenarios"], "pm10"]
+    targets = [f"results/strategy/{s}/plant_check.csv" for s in scenarios]
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "-c2",
+            "--configfile",
+            "config/config.yaml",
+            str(extra),
+            *targets,
+        ],
+        cwd=d,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    return d, scenarios
+
+
+def test_no_strategy_called_within_band_leaves_it_on_the_bench(results):
+    d, scenarios = results
+    checked = 0
+    for name in scenarios:
+        folder = d / "results/strategy" / name
+        plant = pd.read_csv(folder / "plant_check.csv")
+        for path in folder.glob("*_*.json"):
+            if path.name == "certification.json":
+                continue
+            s = Strategy.from_json(path)
+            if not s.within_band:
+                continue
+            rows = plant[(plant["strategy"] == s.kind) & (plant["algorithm"] == s.algorithm)]
+            dev = rows["deviation_plant_pct"].abs()
+            assert len(rows) and dev.notna().all(), (name, path.name)
+            assert dev.max() <= s.scenario.band_pct, (name, path.name, dev.max())
+            checked += 1
+    assert checked > 0  # some strategy holds its band robustly
