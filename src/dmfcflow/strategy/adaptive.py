@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dmfcflow.strategy.actuators import pin_fixed
+from dmfcflow.strategy.actuators import PinnedBounds, pin_fixed
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, SectionProblem, VoltageFn
 from dmfcflow.strategy.regular import schedule_deviation, section_record
 from dmfcflow.strategy.runner import solve
@@ -75,13 +75,16 @@ def solve_adaptive(
     restarts: int = 0,
     coefficients_sha256: str | None = None,
     adjustable: tuple[str, ...] | None = None,
+    fixed: dict[int, float] | None = None,
 ) -> Strategy:
     """Solve the adaptive problem section by section with ``algorithm``.
 
     A section whose run finds nothing feasible is restarted up to ``restarts`` times
     (new seeds) before the schedule is declared infeasible there. Only the variables in
-    ``adjustable`` (default: all) change between sections; the others are optimised in
-    the first section and pinned there (:func:`dmfcflow.strategy.actuators.pin_fixed`).
+    ``adjustable`` (default: all) change between sections: the others are pinned in every
+    section at ``fixed`` (``{column: value}``, e.g. from
+    :func:`dmfcflow.strategy.actuators.choose_fixed`) or, without it, at their value in
+    the first section (:func:`dmfcflow.strategy.actuators.pin_fixed`).
     """
 
     j = scenario.j_grid(j_grid_points)
@@ -92,7 +95,7 @@ def solve_adaptive(
     i0 = 0
     infeasible_at = None
     search: dict = {}
-    section_bounds = bounds
+    section_bounds = PinnedBounds(bounds, fixed) if fixed else bounds
     while i0 < m - 1:
         problem = SectionProblem(scenario, voltage_fn, section_bounds, j, i0, w1, w2)
         # a distinct, reproducible seed per section
@@ -107,7 +110,7 @@ def solve_adaptive(
             break
         i_end = int(problem.end_index(z[4]))
         sections.append(section_record(z[:4], j, i0, i_end, voltage_fn))
-        if adjustable is not None and len(sections) == 1:
+        if adjustable is not None and not fixed and len(sections) == 1:
             section_bounds = pin_fixed(bounds, z[:4], adjustable)
         i0 = i_end
     return adaptive_strategy(

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dmfcflow.strategy.actuators import FLOWS
+from dmfcflow.model.quantities import OPERATING_POINT
+from dmfcflow.strategy.actuators import FLOWS, choose_fixed
 from dmfcflow.strategy.adaptive import solve_adaptive
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, StrategyError, VoltageFn
 from dmfcflow.strategy.regular import solve_regular
@@ -66,6 +67,12 @@ def solve_strategy(
         return solve_regular(scenario, voltage_fn, bounds, algorithm, **settings)
     if w1 is None or w2 is None:
         raise StrategyError("optimisation.w1 and optimisation.w2 are needed for adaptive")
+    adjustable = spec.adjustable or adjustable
+    fixed = None
+    if adjustable is not None and set(adjustable) != set(OPERATING_POINT):
+        # the common values of the fixed variables, chosen for the whole range
+        j = scenario.j_grid(settings["j_grid_points"])
+        fixed = choose_fixed(scenario, voltage_fn, bounds, adjustable, j)
     strategy = solve_adaptive(
         scenario,
         voltage_fn,
@@ -74,7 +81,8 @@ def solve_strategy(
         **settings,
         w1=w1,
         w2=w2,
-        adjustable=spec.adjustable or adjustable,
+        adjustable=adjustable,
+        fixed=fixed,
     )
     return strategy if kind == "adaptive" else _relabel(strategy, kind)
 
