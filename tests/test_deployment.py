@@ -245,3 +245,26 @@ def test_actuator_config_and_lifetime_hours():
     # 30 mV above the lower band edge at 0.3 mV/h: 100 h
     assert hours_to_leave(0.27 + 0.03, 0.30, 10.0, 3e-4, 5000.0) == pytest.approx(100.0)
     assert hours_to_leave(0.26, 0.30, 10.0, 3e-4, 5000.0) == 0.0
+
+
+def test_selection_rule_picks_the_most_time_in_band_then_fewer_switches():
+    from dmfcflow.analysis.deployment import select_strategy
+
+    table = pd.DataFrame(
+        {
+            "strategy": ["regular", "adaptive", "adaptive_flows"],
+            "algorithm": ["GA", "GA", "GA"],
+            "p_time_in_band_frac": [0.5, 0.9, 0.9],
+            "p_n_switches": [0, 6, 2],
+            "plant_max_abs_pct": [25.0, 15.0, 16.0],
+            "n_adjustments": [0, 2, 1],
+            "max_switch_settling_s": [0.0, 550.0, 3.5],
+            "lifetime_h": [0.0, 1.0, 1.0],
+            "lifetime_nominal_h": [0.0, 60.0, 50.0],
+        }
+    )
+    out = select_strategy(table, "p", "time_in_band_frac", "max")
+    assert out["recommended"] == {"strategy": "adaptive_flows", "algorithm": "GA"}
+    assert "time_in_band_frac" in out["reason"] and out["value"] == 0.9
+    worst = select_strategy(table, "p", "time_in_band_frac", "min")
+    assert worst["recommended"]["strategy"] == "regular"

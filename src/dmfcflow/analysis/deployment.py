@@ -55,6 +55,8 @@ def deployment_table(
             "status": s.status,
             "within_band": bool(s.within_band),
             "n_adjustments": s.n_adjustments,
+            # an infeasible strategy's deviations are over its sections only
+            "covered_to_A_cm2": s.covered_to_j_A_cm2,
             "model_max_abs_pct": s.deviation_pct.max_abs,
             "band_max_abs_pct": band.get("max_abs", float("nan")),
             # how far inside the band the nominal model is held (percentage points)
@@ -75,7 +77,7 @@ def deployment_table(
             for key in ("n_switches", "mean_efficiency", "energy_Wh", "methanol_mol"):
                 row[f"{profile}_{key}"] = float(m[key].iloc[0]) if len(m) else float("nan")
         life = lifetime[(lifetime["strategy"] == s.kind) & (lifetime["algorithm"] == s.algorithm)]
-        for key in ("lifetime_h", "lifetime_low_h", "lifetime_high_h"):
+        for key in ("lifetime_h", "lifetime_low_h", "lifetime_high_h", "lifetime_nominal_h"):
             row[key] = float(life[key].iloc[0]) if len(life) else float("nan")
         rows.append(row)
     return pd.DataFrame(rows)
@@ -103,7 +105,9 @@ def select_strategy(table: pd.DataFrame, profile: str, metric: str, goal: str) -
         )
         + f"); steady-state bench deviation {best['plant_max_abs_pct']:.2f} %, "
         f"{int(best['n_adjustments'])} adjustment(s), slowest switch settles in "
-        f"{best['max_switch_settling_s']:.0f} s, lifetime {best['lifetime_h']:.0f} h"
+        f"{best['max_switch_settling_s']:.0f} s; it leaves its band after "
+        f"{best['lifetime_h']:.2g} h of degradation at the confidence "
+        f"({best['lifetime_nominal_h']:.0f} h on the nominal model)"
     )
     return {
         "recommended": {"strategy": best["strategy"], "algorithm": best["algorithm"]},
