@@ -85,11 +85,11 @@ def plot_validation(points: pd.DataFrame, params: ModelParameters, voltage_colum
         pts = points[points["run_id"] == run["run_id"]]
         color = COLORS[i % len(COLORS)]
         j, V = _model_line(run, params, float(pts["j_A_cm2"].max()) * 1.05)
-        label = (
+        run_label = (
             f"{run['run_id']}: {run['T_K']:g} K, {run['C_M_mol_L']:g} M, "
             f"{run['F_M_ccm']:g} ccm, {run['F_A_sccm']:g} sccm"
         )
-        ax.plot(j, V, "-", color=color, label=label)
+        ax.plot(j, V, "-", color=color, label=run_label)
         ax.plot(pts["j_A_cm2"], pts[voltage_column], "o", ms=3.5, color=color)
     ax.set_xlabel(label("j_A_cm2"))
     ax.set_ylabel(label("V_V"))
