@@ -35,21 +35,10 @@ def results(tmp_path_factory):
     extra.write_text(yaml.safe_dump({"scenarios": {"pm10": EXTRA_SCENARIO}}))
     scenarios = [*yaml.safe_load((ROOT / "config/config.yaml").read_text())["scenarios"], "pm10"]
     targets = [f"results/strategy/{s}/plant_check.csv" for s in scenarios]
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "snakemake",
-            "-c2",
-            "--configfile",
-            "config/config.yaml",
-            str(extra),
-            *targets,
-        ],
-        cwd=d,
-        capture_output=True,
-        text=True,
-    )
+    # targets first: --configfile takes every following argument
+    cmd = [sys.executable, "-m", "snakemake", "-c2", *targets]
+    cmd += ["--configfile", "config/config.yaml", str(extra)]
+    proc = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-4000:]
     return d, scenarios
 

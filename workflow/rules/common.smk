@@ -95,3 +95,10 @@ def schedule_files(kinds, scenario="{{scenario}}", ext="json"):
         kind=kinds,
         algorithm=ALGORITHMS,
     )
+
+
+def scenario_requirement(name):
+    """A scenario's requirement keys only: editing its load_profile reruns no solve."""
+    spec = config["scenarios"][name]
+    keys = ("V_set_V", "j_min_A_cm2", "j_max_A_cm2", "band_pct", "margin_pct")
+    return {k: spec[k] for k in keys if k in spec}

@@ -89,7 +89,7 @@ rule deployment_dynamics:
         "../envs/dmfcflow.yaml"
     params:
         profile=lambda w: config["load_profiles"][w.profile],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         actuators=config["actuators"],
         LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
         degradation_h=config["degradation"]["reference_time_h"],
@@ -117,7 +117,7 @@ rule deployment_lifetime:
     conda:
         "../envs/dmfcflow.yaml"
     params:
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         bounds=config["bounds"],
         optimisation={
             k: config["optimisation"][k]

@@ -28,7 +28,7 @@ rule strategy_solve:
             if w.kind != "regular"
             else {}
         ),
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         bounds=config["bounds"],
         robustness=lambda w: robustness_params(w.scenario),
         adjustable=lambda w: adjustable_params(w.kind),
@@ -62,7 +62,7 @@ rule strategy_certify:
         w1=config["optimisation"]["w1"],
         w2=config["optimisation"]["w2"],
         tolerance_rel=config["optimisation"]["tolerance_rel"],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         bounds=config["bounds"],
         robustness=lambda w: robustness_params(w.scenario),
     script:
@@ -98,7 +98,7 @@ rule strategy_curves:
         "../envs/dmfcflow.yaml"
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         bounds=config["bounds"],
         reference_cases=config["reference_cases"],
     script:
@@ -123,7 +123,7 @@ rule strategy_plant_check:
         "../envs/dmfcflow.yaml"
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         bounds=config["bounds"],
         reference_cases=config["reference_cases"],
         # the model is compensated to this cell age, so the bench runs at it too
@@ -156,7 +156,7 @@ rule strategy_summary:
         "../envs/dmfcflow.yaml"
     params:
         scenario_names=SCENARIOS,
-        scenarios=config["scenarios"],
+        scenarios={name: scenario_requirement(name) for name in SCENARIOS},
     script:
         "../scripts/strategy_summary.py"
 
