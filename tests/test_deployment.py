@@ -12,7 +12,7 @@ import pytest
 from test_identification import synthetic_runs, truth_parameters
 
 from dmfcflow.analysis.lifetime import hours_to_leave
-from dmfcflow.analysis.load_cycles import load_profile, metrics, play
+from dmfcflow.analysis.load_cycles import load_profile, metrics, play, switch_settling
 from dmfcflow.bench.dynamics import actuator_response
 from dmfcflow.identification.bootstrap import bootstrap_ensemble, resample_runs
 from dmfcflow.model.crossover import CrossoverModel
@@ -119,6 +119,11 @@ def test_single_step_matches_the_analytic_first_order_response():
         assert err.max() <= 0.01 * abs(x1 - x0), name
     assert sim["section"].iloc[0] == 0 and sim["section"].iloc[-1] == 1
     assert np.all(np.isfinite(sim["V_V"]))
+    # the simulated switch settles when the slowest actuator (the heater) does
+    (switch,) = switch_settling(sim, 0.3, 50.0, fraction=0.9)
+    assert switch["t_switch_s"] == 100.0
+    assert switch["settling_s"] >= 240.0 * math.log(10.0) - 1.0
+    assert switch["settling_s"] == pytest.approx(240.0 * math.log(10.0), abs=1.0)
 
 
 def test_temperature_switch_is_no_faster_than_its_time_constant_allows():

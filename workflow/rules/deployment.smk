@@ -77,6 +77,7 @@ rule deployment_dynamics:
     output:
         series=f"{DYNAMICS_DIR}/{{profile}}.csv",
         metrics=f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
+        switches=f"{DYNAMICS_DIR}/{{profile}}_switches.csv",
         figure=report(
             f"{DYNAMICS_DIR}/{{profile}}.png",
             caption="../report/deployment_dynamics.rst",
@@ -93,6 +94,7 @@ rule deployment_dynamics:
         actuators=config["actuators"],
         LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
         degradation_h=config["degradation"]["reference_time_h"],
+        settle_fraction=config["deployment"]["settle_fraction"],
     script:
         "../scripts/deployment_dynamics.py"
 
@@ -147,6 +149,11 @@ rule deployment_select:
             profile=PROFILES,
         ),
         switches=f"{SCHEDULE_DIR}/switches.csv",
+        simulated=lambda w: expand(
+            f"{DYNAMICS_DIR}/{{profile}}_switches.csv",
+            scenario=w.scenario,
+            profile=PROFILES,
+        ),
         plant="results/strategy/{scenario}/plant_check.csv",
         strategies=lambda w: strategy_files(w, COMPARED),
         lifetime=f"{LIFETIME_DIR}/lifetime.csv",

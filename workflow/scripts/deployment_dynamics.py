@@ -6,7 +6,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from dmfcflow.analysis.load_cycles import load_profile, metrics, play
+from dmfcflow.analysis.load_cycles import load_profile, metrics, play, switch_settling
 from dmfcflow.bench import load_bench_parameters
 from dmfcflow.model.crossover import CrossoverModel
 from dmfcflow.report.plotting import savefig
@@ -28,7 +28,7 @@ def main(snakemake):
     bench = load_bench_parameters(snakemake.input.bench)
     crossover = CrossoverModel.from_json(snakemake.input.crossover)
     area = float(yaml.safe_load(Path(snakemake.input.cell).read_text())["active_area_cm2"])
-    series, rows = [], []
+    series, rows, switches = [], [], []
     for path in snakemake.input.schedules:
         name = Path(path).parent.name
         schedule = read_schedule(path)
@@ -40,9 +40,16 @@ def main(snakemake):
         kind, algorithm = name.rsplit("_", 1)
         m = metrics(sim, sc.V_set_V, sc.band_pct, crossover, area, p.LHV_kJ_mol)
         rows.append({"strategy": kind, "algorithm": algorithm, "profile": w.profile, **m})
+        switches += [
+            {"strategy": kind, "algorithm": algorithm, "profile": w.profile, **r}
+            for r in switch_settling(sim, sc.V_set_V, sc.band_pct, p.settle_fraction)
+        ]
     table = pd.concat(series, ignore_index=True)
     write_csv(table, snakemake.output.series)
     write_csv(pd.DataFrame(rows), snakemake.output.metrics)
+    columns = ["strategy", "algorithm", "profile", "t_switch_s", "from_section", "to_section"]
+    columns += ["settling_s", "back_in_band_s"]
+    write_csv(pd.DataFrame(switches, columns=columns), snakemake.output.switches)
     fig = plot_load_cycle(table, sc.V_set_V, sc.band_pct, f"{sc.name}: load profile {w.profile}")
     savefig(fig, snakemake.output.figure)
 

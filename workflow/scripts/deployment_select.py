@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from dmfcflow.analysis.deployment import deployment_table, select_strategy
+from dmfcflow.analysis.deployment import deployment_table, select_strategy, simulated_settling
 from dmfcflow.paper import paper
 from dmfcflow.strategy import Strategy
 from dmfcflow.workflow_support import run, write_csv, write_json
@@ -28,9 +28,12 @@ def main(snakemake):
         "where": claim["where"],
         "paper_max_response_time_s": claim["max_response_time_s"],
         "note": "the paper's '< 5 s' was measured for flow steps only (Sec. 4.3, Fig. 10)",
-        "simulated_switch_settling_s": {
+        "analytic_switch_settling_s": {
             f"{r.strategy}_{r.algorithm}": r.max_switch_settling_s for r in table.itertuples()
         },
+        "simulated_switch_settling_s": simulated_settling(
+            pd.concat([pd.read_csv(f) for f in inp.simulated], ignore_index=True)
+        ),
     }
     selection["scenario"] = Path(snakemake.output.selection).parent.name
     write_json(selection, snakemake.output.selection)

@@ -119,3 +119,16 @@ def select_strategy(table: pd.DataFrame, profile: str, metric: str, goal: str) -
             for _, r in ranked.iterrows()
         ],
     }
+
+
+def simulated_settling(switches: pd.DataFrame) -> dict:
+    """Per strategy: median and largest simulated switch settling and return to band (s)."""
+    out = {}
+    for (kind, algorithm), grp in switches.groupby(["strategy", "algorithm"], sort=True):
+        entry = {"n_switches": int(len(grp))}
+        for col in ("settling_s", "back_in_band_s"):
+            v = grp[col].dropna()
+            entry[f"median_{col}"] = float(v.median()) if len(v) else None
+            entry[f"max_{col}"] = float(v.max()) if len(v) else None
+        out[f"{kind}_{algorithm}"] = entry
+    return out

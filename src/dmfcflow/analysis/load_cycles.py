@@ -131,3 +131,38 @@ def metrics(
         "energy_Wh": float(np.sum(power * dt) / 3600.0),
         "methanol_mol": float(np.sum(fuel * dt)),
     }
+
+
+def switch_settling(sim: pd.DataFrame, V_set_V: float, band_pct: float, fraction=0.9) -> list[dict]:
+    """Per simulated switch: the time (s) until every effective variable covered ``fraction``
+    of its commanded change, and until V is back in the band (0 if it never left).
+
+    NaN when the next switch or the end of the profile comes first.
+    """
+    t = sim["t_s"].to_numpy(float)
+    sec = sim["section"].to_numpy()
+    dev = np.abs((sim["V_V"].to_numpy(float) - V_set_V) / V_set_V * 100.0)
+    events = np.flatnonzero(np.diff(sec)) + 1
+    rows = []
+    for n, i in enumerate(events):
+        stop = events[n + 1] if n + 1 < len(events) else t.size
+        settled = np.ones(stop - i, dtype=bool)
+        for name in OPERATING_POINT:
+            before, after = sim[name].iloc[i - 1], sim[name].iloc[i]
+            if before == after:
+                continue
+            y = sim[f"{name}_eff"].to_numpy(float)[i:stop]
+            settled &= np.abs(after - y) <= (1.0 - fraction) * abs(after - before)
+        inband = dev[i:stop] <= band_pct
+        rows.append(
+            {
+                "t_switch_s": float(t[i]),
+                "from_section": int(sec[i - 1]),
+                "to_section": int(sec[i]),
+                "settling_s": float(t[i + np.argmax(settled)] - t[i]) if settled.any() else np.nan,
+                "back_in_band_s": float(t[i + np.argmax(inband)] - t[i])
+                if inband.any()
+                else np.nan,
+            }
+        )
+    return rows
