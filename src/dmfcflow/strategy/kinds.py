@@ -7,6 +7,7 @@ which variables it may adjust between sections (:data:`KIND_SPECS`).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from dmfcflow.model.quantities import OPERATING_POINT
@@ -84,10 +85,4 @@ def solve_strategy(
         adjustable=adjustable,
         fixed=fixed,
     )
-    return strategy if kind == "adaptive" else _relabel(strategy, kind)
-
-
-def _relabel(strategy: Strategy, kind: str) -> Strategy:
-    import dataclasses
-
-    return dataclasses.replace(strategy, kind=kind)
+    return strategy if kind == "adaptive" else dataclasses.replace(strategy, kind=kind)
