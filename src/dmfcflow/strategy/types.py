@@ -229,8 +229,10 @@ class Strategy:
     the paper's printed tight-band schedule); the adjustment is at the later start.
     ``deviation_pct`` is the model's deviation range on the grid points of the
     sections, ``plant_deviation_pct`` the plant's when checked. ``confidence`` is the
-    level the band is held at (None: the nominal model); the design margin is the
-    scenario's ``margin_pct``.
+    level ``within_band`` refers to (the prediction band of docs/deployment.md; None:
+    the nominal model); ``robust_details`` says how the optimiser held the band
+    (``nominal_model``, ``mode``, ``band_deviation_pct``, ``mismatch_V``); the manual
+    design margin is the scenario's ``margin_pct``.
     """
 
     scenario: Scenario
