@@ -77,6 +77,22 @@ def test_plan_without_co2_or_validation_runs(raw_dir, raw_edit):
     assert "fit.validation_purposes" in plan["validation"]
 
 
+def test_deployment_stages_follow_the_data_stages_they_need(raw_dir, raw_edit):
+    bench = "some/bench.yaml"  # a configured plant
+    # without validation runs: no mismatch, so nominal strategies instead of robust ones
+    plan = av.plan(av.facts(raw_dir, bench), validation_purposes=["none_such"])
+    assert "robust strategies" in plan["uncertainty"]
+    assert plan["load_cycles"] is None
+    # the minimal fixture has 2 degradation runs: no rate, so no lifetime and no selection
+    assert "degradation compensation skipped" in plan["lifetime"]
+    assert "degradation compensation skipped" in plan["selection"]
+    # without CO2: no crossover model, so no load-cycle efficiency and no selection
+    raw_edit.drop_column("polarization.csv", "co2_ppm")
+    plan = av.plan(av.facts(raw_dir, bench))
+    assert "co2_ppm" in plan["load_cycles"] and "co2_ppm" in plan["selection"]
+    assert plan["uncertainty"] is None
+
+
 def test_validation_accepts_absent_optional_files_and_says_so():
     raw = load_raw(POL_ONLY)
     assert raw.hfr.empty and raw.steps.empty and raw.step_response.empty

@@ -162,5 +162,7 @@ STAGE_TARGETS["analysis"] = [
         "efficiency_validation", list(rules.analysis_efficiency_validation.output)
     ),
     *if_stage("response", list(rules.analysis_response.output)),
-    *if_stage("efficiency", if_stage("plant", expand(OVERVIEW_FIGURE, scenario=SCENARIOS))),
+    *if_stage(
+        "efficiency", if_stage("plant", expand(OVERVIEW_FIGURE, scenario=SCENARIOS))
+    ),
 ]

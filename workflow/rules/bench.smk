@@ -3,7 +3,7 @@
 # campaign. Target `snakemake bench` (not part of `all`): it regenerates data/raw/ into
 # results/bench/raw/ and checks that the bytes match the shipped files.
 
-BENCH_RAW = "results/bench/raw"
+BENCH_RAW = f"{BENCH_DIR}/raw"
 BENCH_FILES = [
     "runs.csv",
     "polarization.csv",
@@ -17,8 +17,8 @@ BENCH_FILES = [
 
 rule bench_calibrate:
     output:
-        parameters="results/bench/calibrated.yaml",
-        report="results/bench/calibration.json",
+        parameters=f"{BENCH_DIR}/calibrated.yaml",
+        report=f"{BENCH_DIR}/calibration.json",
     log:
         "logs/bench/bench_calibrate.log",
     conda:
@@ -36,9 +36,9 @@ rule bench_paper_comparison:
     input:
         BENCH_PARAMETERS,
     output:
-        table="results/bench/paper_comparison.csv",
-        figure="results/bench/paper_comparison.png",
-        strategies="results/bench/paper_strategies.csv",
+        table=f"{BENCH_DIR}/paper_comparison.csv",
+        figure=f"{BENCH_DIR}/paper_comparison.png",
+        strategies=f"{BENCH_DIR}/paper_strategies.csv",
     log:
         "logs/bench/bench_paper_comparison.log",
     conda:
@@ -71,7 +71,7 @@ rule bench_compare:
         shipped=[f"data/raw/{name}" for name in BENCH_FILES],
         regenerated=[f"{BENCH_RAW}/{name}" for name in BENCH_FILES],
     output:
-        "results/bench/regeneration.json",
+        f"{BENCH_DIR}/regeneration.json",
     log:
         "logs/bench/bench_compare.log",
     conda:
@@ -82,6 +82,6 @@ rule bench_compare:
 
 rule bench:
     input:
-        "results/bench/regeneration.json",
-        "results/bench/calibration.json",
-        "results/bench/paper_comparison.png",
+        f"{BENCH_DIR}/regeneration.json",
+        f"{BENCH_DIR}/calibration.json",
+        f"{BENCH_DIR}/paper_comparison.png",

@@ -85,6 +85,7 @@ SENSITIVITY_SWEEP_SUMMARY = "results/sensitivity/model_sweep_summary.csv"
 SENSITIVITY_SWEEPS_FIGURE = "results/sensitivity/model_sweeps.png"
 SENSITIVITY_PAPER_COMPARISON = "results/sensitivity/paper_comparison.csv"
 # Stages 6-7, strategies per scenario
+STRATEGY_DIR = "results/strategy/{scenario}"
 STRATEGY_RESULT = "results/strategy/{scenario}/{kind}_{algorithm}.json"
 CERTIFICATION = "results/strategy/{scenario}/certification.json"
 CURVES = "results/strategy/{scenario}/curves.csv"
@@ -95,6 +96,16 @@ POWER_FIGURE = "results/strategy/{scenario}/power.png"
 OVERVIEW_FIGURE = "results/strategy/{scenario}/overview.png"
 STRATEGY_SUMMARY = "results/strategy/summary.csv"
 SCENARIOS_FIGURE = "results/strategy/scenarios.png"
+# From strategy to controller (deployment.smk, docs/deployment.md)
+FIT_ENSEMBLE = "results/fit/ensemble.csv"
+FIT_COEFFICIENT_INTERVALS = "results/fit/coefficient_intervals.csv"
+FIT_MISMATCH = "results/fit/mismatch.json"
+DYNAMICS_DIR = "results/dynamics/{scenario}"
+SCHEDULE_DIR = "results/schedule/{scenario}"
+LIFETIME_DIR = "results/lifetime/{scenario}"
+SELECTION = "results/dynamics/{scenario}/selection.json"
+# The virtual bench's own artifacts (bench.smk; not part of `all`)
+BENCH_DIR = "results/bench"
 # Stages 8-10, analyses
 EFFICIENCY_TABLE = "results/analysis/{scenario}/efficiency.csv"
 EFFICIENCY_SUMMARY = "results/analysis/{scenario}/efficiency_summary.json"
@@ -227,3 +238,57 @@ def papermill_parameters(wildcards, input):
     ]
     optional = OPTIONAL_REPORT_INPUTS[Path(input.notebook).name]
     return " ".join(given + [f"-p {n} ''" for n in optional if n not in names])
+
+
+# Robust strategies (workflow/rules/deployment.smk, docs/deployment.md): the uncertainty
+# inputs and settings of the jobs that solve or evaluate them.
+def manual_margin(scenario):
+    """A scenario with margin_pct > 0 is held with that manual margin, not robustly."""
+    return config["scenarios"][scenario].get("margin_pct", 0.0) > 0
+
+
+def uncertainty_inputs(w):
+    if manual_margin(w.scenario):
+        return {}
+    if not runs_stage("uncertainty"):
+        return {}
+    return {"ensemble": FIT_ENSEMBLE, "mismatch": FIT_MISMATCH}
+
+
+def robustness_params(scenario):
+    if manual_margin(scenario):
+        return {"confidence": None}
+    return {"confidence": config["robustness"]["confidence"]}
+
+
+def adjustable_params(kind):
+    """The adjustable variables (config actuators.*.adjustable) of the adaptive kinds."""
+    if kind == "regular":
+        return None
+    return [k for k, a in config["actuators"].items() if a["adjustable"]]
+
+
+def scenario_profile(scenario):
+    own = config["scenarios"][scenario].get("load_profile")
+    return own or config["deployment"]["default_profile"]
+
+
+def strategy_files(w, kinds=KINDS):
+    return expand(
+        STRATEGY_RESULT, scenario=w.scenario, kind=kinds, algorithm=ALGORITHMS
+    )
+
+
+def schedule_files(kinds, scenario="{{scenario}}", ext="json"):
+    return expand(
+        f"{SCHEDULE_DIR.replace('{scenario}', scenario)}/{{kind}}_{{algorithm}}/schedule.{ext}",
+        kind=kinds,
+        algorithm=ALGORITHMS,
+    )
+
+
+def scenario_requirement(name):
+    """A scenario's requirement keys only: editing its load_profile reruns no solve."""
+    spec = config["scenarios"][name]
+    keys = ("V_set_V", "j_min_A_cm2", "j_max_A_cm2", "band_pct", "margin_pct")
+    return {k: spec[k] for k in keys if k in spec}

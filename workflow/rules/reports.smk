@@ -9,6 +9,7 @@ rule scenario_summary:
         # each only where the data allow its stage (common.smk STAGE_PLAN)
         **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
         **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
+        **if_stage("selection", {"selection": SELECTION}),
         strategies=strategy_results(),
         certification=CERTIFICATION,
     output:

@@ -3,11 +3,11 @@
 # Every config value reaches the jobs through params, restricted to what the job uses,
 # so editing one scenario reruns only that scenario's jobs and the summary.
 
-STRATEGY_DIR = "results/strategy/{scenario}"
-
 
 rule strategy_solve:
     input:
+        # the ensemble and mismatch of the robust band (none for a manual margin_pct)
+        unpack(uncertainty_inputs),
         coefficients=ACTIVE_COEFFICIENTS,
     output:
         f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
@@ -23,18 +23,21 @@ rule strategy_solve:
         # the eq. 2 weights reach the adaptive jobs only, so editing them reruns no regular solve
         weights=lambda w: (
             {k: config["optimisation"][k] for k in ("w1", "w2")}
-            if w.kind == "adaptive"
+            if w.kind != "regular"
             else {}
         ),
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         # collapsed onto the value of a factor constant in the data (common.smk)
         bounds=STRATEGY_BOUNDS,
+        robustness=lambda w: robustness_params(w.scenario),
+        adjustable=lambda w: adjustable_params(w.kind),
     script:
         "../scripts/strategy_solve.py"
 
 
 rule strategy_certify:
     input:
+        unpack(uncertainty_inputs),
         coefficients=ACTIVE_COEFFICIENTS,
         regular=lambda w: expand(
             f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
@@ -58,9 +61,10 @@ rule strategy_certify:
         w1=config["optimisation"]["w1"],
         w2=config["optimisation"]["w2"],
         tolerance_rel=config["optimisation"]["tolerance_rel"],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         # collapsed onto the value of a factor constant in the data (common.smk)
         bounds=STRATEGY_BOUNDS,
+        robustness=lambda w: robustness_params(w.scenario),
     script:
         "../scripts/strategy_certify.py"
 
@@ -100,7 +104,7 @@ rule strategy_curves:
         "../envs/dmfcflow.yaml"
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         # collapsed onto the value of a factor constant in the data (common.smk)
         bounds=STRATEGY_BOUNDS,
         reference_cases=config["reference_cases"],
@@ -126,7 +130,7 @@ rule strategy_plant_check:
         "../envs/dmfcflow.yaml"
     params:
         j_grid_points=config["optimisation"]["j_grid_points"],
-        scenario=lambda w: config["scenarios"][w.scenario],
+        scenario=lambda w: scenario_requirement(w.scenario),
         # collapsed onto the value of a factor constant in the data (common.smk)
         bounds=STRATEGY_BOUNDS,
         reference_cases=config["reference_cases"],
@@ -144,17 +148,17 @@ rule strategy_summary:
             {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)},
         ),
         strategies=expand(
-            "results/strategy/{scenario}/{strategy}_{algorithm}.json",
+            STRATEGY_RESULT,
             scenario=SCENARIOS,
-            strategy=KINDS,
+            kind=KINDS,
             algorithm=ALGORITHMS,
         ),
         certification=expand(f"{STRATEGY_DIR}/certification.json", scenario=SCENARIOS),
         curves=expand(f"{STRATEGY_DIR}/curves.csv", scenario=SCENARIOS),
     output:
-        summary="results/strategy/summary.csv",
+        summary=STRATEGY_SUMMARY,
         figure=report(
-            "results/strategy/scenarios.png",
+            SCENARIOS_FIGURE,
             caption="../report/strategy_scenarios.rst",
             category="06 Strategies",
         ),
@@ -164,7 +168,7 @@ rule strategy_summary:
         "../envs/dmfcflow.yaml"
     params:
         scenario_names=SCENARIOS,
-        scenarios=config["scenarios"],
+        scenarios={name: scenario_requirement(name) for name in SCENARIOS},
     script:
         "../scripts/strategy_summary.py"
 
@@ -179,5 +183,5 @@ STAGE_TARGETS["strategy"] = [
             *if_stage("plant", ["plant_check.csv"]),
         ],
     ),
-    "results/strategy/summary.csv",
+    STRATEGY_SUMMARY,
 ]

@@ -44,6 +44,10 @@ STAGES = (
     "response",
     "main_effects",
     "plant",
+    "uncertainty",
+    "load_cycles",
+    "lifetime",
+    "selection",
 )
 
 
@@ -165,6 +169,47 @@ def plan(
     co2 = facts["has_co2_ppm"]
     n_deg = counts.get("degradation", 0)
     no_co2 = "polarization.csv has no co2_ppm column"
+    out = _data_stages(
+        facts,
+        counts,
+        co2,
+        n_deg,
+        no_co2,
+        validation_purposes,
+        measured_purposes,
+        sensitivity_purpose,
+    )
+    return out | _deployment_stages(out)
+
+
+def _deployment_stages(data: dict) -> dict:
+    """The deployment stages (docs/deployment.md) follow from the data stages they need."""
+
+    def needs(*stages):
+        missing = [s for s in stages if data[s] is not None]
+        return None if not missing else "; ".join(data[s] for s in missing)
+
+    def why(what, *stages):
+        reason = needs(*stages)
+        return None if reason is None else f"{what} skipped ({reason})"
+
+    return {
+        "uncertainty": why(
+            "robust strategies (bootstrap ensemble + validation mismatch); nominal ones are "
+            "solved instead",
+            "validation",
+        ),
+        "load_cycles": why("load-cycle simulation on the bench", "plant", "efficiency"),
+        "lifetime": why("lifetime under degradation", "compensation"),
+        "selection": why(
+            "recommended strategy from the load cycles", "plant", "efficiency", "compensation"
+        ),
+    }
+
+
+def _data_stages(
+    facts, counts, co2, n_deg, no_co2, validation_purposes, measured_purposes, sensitivity_purpose
+):
     return {
         "compensation": None
         if n_deg >= MIN_DEGRADATION_RUNS

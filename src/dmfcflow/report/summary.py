@@ -374,12 +374,15 @@ def scenario_summary_from_files(
     plant: str | Path | None = None,
     efficiency: str | Path | None = None,
     mechanism: str | Path | None = None,
+    selection: str | Path | None = None,
 ) -> dict:
     """One scenario's block of summary.json from its artifacts (paths; the layouts are
     in docs/output_contract.md): ``strategies`` are the scenario's strategy JSONs, the
     others its certification JSON, plant-check CSV, efficiency summary JSON and
-    mechanism CSV; each of the last three is None or "" when its stage is skipped."""
-    return scenario_summary(
+    mechanism CSV; each of the last three is None or "" when its stage is skipped;
+    ``selection`` the load-cycle selection JSON of the deployment stage (docs/deployment.md),
+    whose recommendation goes under ``deployment``."""
+    out = scenario_summary(
         name,
         spec,
         [Strategy.from_json(path) for path in strategies],
@@ -388,6 +391,10 @@ def scenario_summary_from_files(
         _optional_json(efficiency),
         _optional_csv(mechanism),
     )
+    if selection:
+        # the recommended strategy of the load cycles (docs/deployment.md)
+        out["deployment"] = _json(selection)
+    return out
 
 
 def _data_notes(skipped, constant_factors, design) -> dict:

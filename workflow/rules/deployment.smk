@@ -1,0 +1,184 @@
+# Stage 8: from strategy to controller (docs/deployment.md). Model uncertainty (run-level
+# bootstrap + validation mismatch) for the robust strategies, controller schedules with
+# hysteresis, load cycles on the bench dynamics, the recommended strategy per scenario
+# and the lifetime under degradation. The robust solve's inputs come from the helpers
+# uncertainty_inputs / robustness_params in common.smk.
+
+PROFILES = list(config["load_profiles"])
+COMPARED = list(config["deployment"]["compared"])
+
+
+wildcard_constraints:
+    profile="|".join(PROFILES),
+
+
+rule fit_uncertainty:
+    input:
+        compensated=COMPENSATED,
+        fitted=FIT_COEFFICIENTS,
+        residuals=FIT_RESIDUALS,
+    output:
+        ensemble=FIT_ENSEMBLE,
+        intervals=FIT_COEFFICIENT_INTERVALS,
+        mismatch=FIT_MISMATCH,
+    log:
+        "logs/fit/fit_uncertainty.log",
+    benchmark:
+        "logs/fit/fit_uncertainty.benchmark.tsv"
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        robustness=config["robustness"],
+        train_purposes=config["fit"]["train_purposes"],
+        max_nfev=config["fit"]["max_nfev"],
+        V_th_V=config["model"]["V_th_V"],
+    script:
+        "../scripts/fit_uncertainty.py"
+
+
+rule deployment_schedule:
+    input:
+        unpack(uncertainty_inputs),
+        coefficients=ACTIVE_COEFFICIENTS,
+        strategies=strategy_files,
+    output:
+        schedules=schedule_files(KINDS, ext="csv"),
+        documents=schedule_files(KINDS, ext="json"),
+        switches=f"{SCHEDULE_DIR}/switches.csv",
+        band=f"{SCHEDULE_DIR}/prediction_band.csv",
+        figure=report(
+            f"{SCHEDULE_DIR}/schedule.png",
+            caption="../report/deployment_schedule.rst",
+            category="08 Deployment",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/deployment/{scenario}/schedule.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        schedule=config["schedule"],
+        actuators=config["actuators"],
+        robustness=lambda w: robustness_params(w.scenario),
+        settle_fraction=config["deployment"]["settle_fraction"],
+    script:
+        "../scripts/deployment_schedule.py"
+
+
+rule deployment_dynamics:
+    input:
+        schedules=lambda w: schedule_files(COMPARED, scenario=w.scenario),
+        bench=BENCH_PARAMETERS,
+        crossover=CROSSOVER_MODEL,
+        cell=raw_file("cell", "yaml"),
+    output:
+        series=f"{DYNAMICS_DIR}/{{profile}}.csv",
+        metrics=f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
+        switches=f"{DYNAMICS_DIR}/{{profile}}_switches.csv",
+        figure=report(
+            f"{DYNAMICS_DIR}/{{profile}}.png",
+            caption="../report/deployment_dynamics.rst",
+            category="08 Deployment",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/deployment/{scenario}/dynamics_{profile}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        profile=lambda w: config["load_profiles"][w.profile],
+        scenario=lambda w: scenario_requirement(w.scenario),
+        actuators=config["actuators"],
+        LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
+        degradation_h=config["degradation"]["reference_time_h"],
+        settle_fraction=config["deployment"]["settle_fraction"],
+    script:
+        "../scripts/deployment_dynamics.py"
+
+
+rule deployment_lifetime:
+    input:
+        unpack(uncertainty_inputs),
+        coefficients=ACTIVE_COEFFICIENTS,
+        strategies=lambda w: strategy_files(w, COMPARED),
+        degradation=DEGRADATION_SUMMARY,
+    output:
+        table=f"{LIFETIME_DIR}/lifetime.csv",
+        replanned=f"{LIFETIME_DIR}/replanned.json",
+        figure=report(
+            f"{LIFETIME_DIR}/lifetime.png",
+            caption="../report/deployment_lifetime.rst",
+            category="08 Deployment",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/deployment/{scenario}/lifetime.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenario=lambda w: scenario_requirement(w.scenario),
+        bounds=config["bounds"],
+        optimisation={
+            k: config["optimisation"][k]
+            for k in (
+                "seed",
+                "pop_size",
+                "n_gen",
+                "j_grid_points",
+                "restarts",
+                "w1",
+                "w2",
+            )
+        },
+        robustness=lambda w: robustness_params(w.scenario),
+        lifetime=config["lifetime"],
+        reference_time_h=config["degradation"]["reference_time_h"],
+        adjustable=adjustable_params("adaptive"),
+    script:
+        "../scripts/deployment_lifetime.py"
+
+
+rule deployment_select:
+    input:
+        metrics=lambda w: expand(
+            f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
+            scenario=w.scenario,
+            profile=PROFILES,
+        ),
+        switches=f"{SCHEDULE_DIR}/switches.csv",
+        simulated=lambda w: expand(
+            f"{DYNAMICS_DIR}/{{profile}}_switches.csv",
+            scenario=w.scenario,
+            profile=PROFILES,
+        ),
+        plant=PLANT_CHECK,
+        strategies=lambda w: strategy_files(w, COMPARED),
+        lifetime=f"{LIFETIME_DIR}/lifetime.csv",
+    output:
+        selection=SELECTION,
+        table=f"{DYNAMICS_DIR}/deployment.csv",
+    log:
+        "logs/deployment/{scenario}/select.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        profiles=PROFILES,
+        profile=lambda w: scenario_profile(w.scenario),
+        selection=config["deployment"]["selection"],
+    script:
+        "../scripts/deployment_select.py"
+
+
+# Each part only where the data allow it (common.smk STAGE_PLAN): the bootstrap needs the
+# validation runs (mismatch); the load cycles a plant (the bench) and the crossover model;
+# the lifetime the degradation rate; the selection all three.
+STAGE_TARGETS["deployment"] = [
+    *if_stage("uncertainty", [FIT_COEFFICIENT_INTERVALS]),
+    *expand(f"{SCHEDULE_DIR}/schedule.png", scenario=SCENARIOS),
+    *if_stage(
+        "load_cycles",
+        expand(f"{DYNAMICS_DIR}/{{profile}}.png", scenario=SCENARIOS, profile=PROFILES),
+    ),
+    *if_stage("lifetime", expand(f"{LIFETIME_DIR}/lifetime.png", scenario=SCENARIOS)),
+    *if_stage("selection", expand(SELECTION, scenario=SCENARIOS)),
+]
