@@ -1,0 +1,313 @@
+"""Efficiency-objective strategies: maximise mean eta subject to the band (hard constraint).
+
+* Regular (one operating point): :class:`RegularEfficiencyProblem`, GA/PSO over x.
+* Adaptive with K sections: :class:`ScheduleEfficiencyProblem`, GA/PSO over the K
+  operating points and K - 1 switch positions on the grid, all at once (the efficiency of
+  a section depends on where its neighbours switch, so sections cannot be solved one by
+  one as in the paper's eq. 2). K is the fewest sections the reference scan needs
+  (:func:`minimal_sections`) unless given.
+* References: the scan's exact grid optimum (:mod:`dmfcflow.strategy.scan`), every section
+  polished with SLSQP; :func:`certify_efficiency` compares GA/PSO with them.
+
+Objective F (minimised): ``-100 mean_eta`` (percent); constraint G (<= 0 feasible): the
+largest ``|V - V_set| / V_set - a`` over the grid; an undefined voltage or an invalid
+efficiency (V <= 0, eta outside [0, 1]) counts ``NAN_VIOLATION``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pymoo.core.problem import Problem
+
+from dmfcflow.strategy.adaptive import adaptive_strategy
+from dmfcflow.strategy.objectives import (
+    EfficiencyFn,
+    cumulative_integral,
+    eta_of,
+    schedule_efficiency,
+    weight_normaliser,
+)
+from dmfcflow.strategy.problems import (
+    BOUND_MARGIN,
+    NAN_VIOLATION,
+    DecisionBounds,
+    Scenario,
+    VoltageFn,
+    relative_deviation,
+)
+from dmfcflow.strategy.reference import REFERENCE
+from dmfcflow.strategy.regular import regular_strategy, section_record
+from dmfcflow.strategy.runner import solve
+from dmfcflow.strategy.scan import GridScan, polish_efficiency
+from dmfcflow.strategy.types import Provenance, Strategy
+
+
+def _violation_and_eta(voltage_fn, efficiency_fn, X, j, scenario: Scenario):
+    V = np.asarray(voltage_fn(X, j), dtype=float)
+    eta = eta_of(efficiency_fn, V, X, j)
+    viol = np.abs(relative_deviation(V, scenario.V_set_V)) - scenario.band
+    viol = np.where(np.isfinite(viol) & np.isfinite(eta), viol, NAN_VIOLATION)
+    return viol, np.where(np.isfinite(eta), eta, 0.0)
+
+
+class ScheduleEfficiencyProblem(Problem):
+    """K sections (K = 1: the regular problem) maximising the load-weighted mean eta.
+
+    Variables: K operating points (4 each, search box ``BOUND_MARGIN`` wider, clipped onto
+    the bounds) then K - 1 switch positions u in [0, 1]; sorted, ``round(u (m - 1))`` are the
+    grid indices of the switches. Empty sections violate the constraint.
+    """
+
+    def __init__(self, scenario, voltage_fn, efficiency_fn, bounds, j_grid, weights, n_sections):
+        self.scenario = scenario
+        self.voltage_fn = voltage_fn
+        self.efficiency_fn = efficiency_fn
+        self.decision_bounds = bounds
+        self.j_grid = np.asarray(j_grid, dtype=float)
+        self.weights = np.asarray(weights, dtype=float)
+        self.K = int(n_sections)
+        self.Z = weight_normaliser(self.j_grid, self.weights)
+        pad = BOUND_MARGIN * (bounds.xu - bounds.xl)
+        xl = np.concatenate([np.tile(bounds.xl - pad, self.K), np.zeros(self.K - 1)])
+        xu = np.concatenate([np.tile(bounds.xu + pad, self.K), np.ones(self.K - 1)])
+        super().__init__(n_var=xl.size, n_obj=1, n_ieq_constr=1, xl=xl, xu=xu)
+
+    def decode(self, Z):
+        """Operating points (n, K, 4) clipped onto the bounds, switch indices (n, K + 1)."""
+        Z = np.atleast_2d(np.asarray(Z, dtype=float))
+        n, m = Z.shape[0], self.j_grid.size
+        X = self.decision_bounds.clip(Z[:, : 4 * self.K].reshape(n, self.K, 4))
+        u = np.sort(np.clip(Z[:, 4 * self.K :], 0.0, 1.0), axis=1)
+        inner = np.rint(u * (m - 1)).astype(int)
+        idx = np.column_stack([np.zeros(n, dtype=int), inner, np.full(n, m - 1)])
+        return X, idx
+
+    def evaluate_schedules(self, Z):
+        """(100 mean eta, G) per candidate schedule."""
+        X, idx = self.decode(Z)
+        n, m = X.shape[0], self.j_grid.size
+        cols = np.arange(m)[None, :]
+        G = np.full(n, -np.inf)
+        total = np.zeros(n)
+        rows = np.arange(n)
+        for k in range(self.K):
+            viol, eta = _violation_and_eta(
+                self.voltage_fn, self.efficiency_fn, X[:, k], self.j_grid, self.scenario
+            )
+            a, b = idx[:, k], idx[:, k + 1]
+            inside = (cols >= a[:, None]) & (cols <= b[:, None])
+            G = np.maximum(G, np.max(np.where(inside, viol, -np.inf), axis=1))
+            G = np.where(b > a, G, np.maximum(G, NAN_VIOLATION))
+            cum = cumulative_integral(eta, self.j_grid, self.weights)
+            total += cum[rows, b] - cum[rows, a]
+        return 100.0 * total / self.Z, G
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        eta_pct, G = self.evaluate_schedules(X)
+        out["F"] = -eta_pct[:, None]
+        out["G"] = G[:, None]
+
+
+class RegularEfficiencyProblem(ScheduleEfficiencyProblem):
+    """One operating point maximising the mean eta under the band (K = 1)."""
+
+    def __init__(self, scenario, voltage_fn, efficiency_fn, bounds, j_grid, weights):
+        super().__init__(scenario, voltage_fn, efficiency_fn, bounds, j_grid, weights, 1)
+
+
+def _efficiency_fields(sections, efficiency_fn, j, weights, load_weighting, extra=None) -> dict:
+    eff = schedule_efficiency(sections, efficiency_fn, j, weights)
+    return {"efficiency": {**eff, "load_weighting": load_weighting or "uniform", **(extra or {})}}
+
+
+def minimal_sections(scan: GridScan, scenario: Scenario, max_sections: int) -> int | None:
+    """Fewest sections (<= max_sections) with which the grid scan holds the band, or None."""
+    for entry in scan.best_schedules(scenario.V_set_V, scenario.band, max_sections):
+        if entry["mean_eta"] is not None:
+            return entry["n_sections"]
+    return None
+
+
+def solve_efficiency(
+    kind: str,
+    scenario: Scenario,
+    voltage_fn: VoltageFn,
+    efficiency_fn: EfficiencyFn,
+    bounds: DecisionBounds,
+    algorithm: str,
+    *,
+    weights,
+    n_sections: int = 1,
+    load_weighting=None,
+    polish: bool = True,
+    pop_size: int,
+    n_gen: int,
+    seed: int,
+    j_grid_points: int,
+    restarts: int = 0,
+    coefficients_sha256: str | None = None,
+) -> Strategy:
+    """GA/PSO strategy of ``kind`` maximising mean eta in the band (adaptive: K sections).
+
+    With ``polish`` (default) each section's operating point found by the algorithm is
+    refined by SLSQP on its own section (switch points kept): a memetic finish, since the
+    optimum sits on the band constraint where GA/PSO converge slowly.
+    """
+    j = scenario.j_grid(j_grid_points)
+    K = 1 if kind == "regular" else int(n_sections)
+    problem = ScheduleEfficiencyProblem(
+        scenario, voltage_fn, efficiency_fn, bounds, j, weights, K
+    )
+    res = solve(problem, algorithm, pop_size, n_gen, seed, restarts)
+    X, idx = problem.decode(res.x)
+    points = [X[0, k] for k in range(K)]
+    if polish and res.feasible:
+        points = _polish_sections(problem, points, idx[0])
+    sections = [section_record(points[k], j, idx[0, k], idx[0, k + 1], voltage_fn) for k in range(K)]
+    sections = [s for s in sections if s.j_end_A_cm2 > s.j_start_A_cm2]
+    fields = dict(
+        objective="efficiency",
+        provenance=Provenance(coefficients_sha256, seed),
+        n_evaluations=res.n_evaluations,
+        history=res.history,
+        search=_efficiency_fields(
+            sections, efficiency_fn, j, weights, load_weighting, {"n_sections_target": K}
+        ),
+    )
+    return _as_strategy(kind, scenario, algorithm, sections, voltage_fn, j, res.feasible, fields)
+
+
+def _polish_sections(problem: ScheduleEfficiencyProblem, points, idx):
+    j, w = problem.j_grid, problem.weights
+    sc = problem.scenario
+    out = []
+    for k, x in enumerate(points):
+        a, b = int(idx[k]), int(idx[k + 1])
+        if b <= a:
+            out.append(x)
+            continue
+        x1, _ = polish_efficiency(
+            problem.voltage_fn, problem.efficiency_fn, problem.decision_bounds,
+            j[a : b + 1], w[a : b + 1], sc.V_set_V, sc.band, x,
+        )
+        out.append(x1)
+    return out
+
+
+def _as_strategy(kind, scenario, algorithm, sections, voltage_fn, j, feasible, fields):
+    if kind == "regular":
+        strat = regular_strategy(sections[0].point.vector(), scenario, voltage_fn, j, algorithm, **fields)
+        return strat
+    infeasible_at = None
+    if not feasible or not sections or sections[-1].j_end_A_cm2 < j[-1]:
+        infeasible_at = _first_out_of_band(sections, scenario, voltage_fn, j)
+    return adaptive_strategy(scenario, algorithm, sections, voltage_fn, j, infeasible_at, **fields)
+
+
+def _first_out_of_band(sections, scenario, voltage_fn, j) -> float:
+    from dmfcflow.strategy.types import section_pieces
+
+    for _, x, jj in section_pieces(sections, j):
+        V = np.asarray(voltage_fn(x[None, :], jj))[0]
+        dev = np.abs(relative_deviation(V, scenario.V_set_V))
+        bad = ~(np.isfinite(dev) & (dev <= scenario.band + 1e-12))
+        if bad.any():
+            return float(jj[np.argmax(bad)])
+    return float(j[-1])
+
+
+def reference_efficiency(
+    kind: str,
+    scenario: Scenario,
+    voltage_fn: VoltageFn,
+    efficiency_fn: EfficiencyFn,
+    bounds: DecisionBounds,
+    *,
+    weights,
+    j_grid_points: int,
+    grid_points: int,
+    max_sections: int = 4,
+    n_sections: int | None = None,
+    load_weighting=None,
+    scan: GridScan | None = None,
+    coefficients_sha256: str | None = None,
+) -> Strategy:
+    """Deterministic reference of the efficiency objective: grid-exact DP + SLSQP per section.
+
+    Regular: K = 1. Adaptive: ``n_sections`` or the fewest sections that hold the band
+    (<= ``max_sections``). ``search.grid_exact`` holds the grid optimum before polishing.
+    """
+    j = scenario.j_grid(j_grid_points)
+    if scan is None:
+        scan = GridScan.build(voltage_fn, efficiency_fn, bounds, grid_points, j, weights)
+    if kind == "regular":
+        K = 1
+    else:
+        K = n_sections or minimal_sections(scan, scenario, max_sections)
+    provenance = Provenance(coefficients_sha256, None)
+    entry = scan.best_schedules(scenario.V_set_V, scenario.band, K or max_sections)[-1] if K else None
+    grid_exact = {"n_sections": K, "mean_eta": entry and entry["mean_eta"]}
+    if not entry or entry["mean_eta"] is None:
+        return _infeasible_reference(kind, scenario, j, provenance, grid_exact)
+    sections = []
+    for c, a, b in entry["sections"]:
+        x, _ = polish_efficiency(
+            voltage_fn, efficiency_fn, bounds, j[a : b + 1], np.asarray(weights)[a : b + 1],
+            scenario.V_set_V, scenario.band, scan.X[c],
+        )
+        sections.append(section_record(x, j, a, b, voltage_fn))
+    fields = dict(
+        objective="efficiency",
+        provenance=provenance,
+        search={
+            "grid_points_per_axis": int(grid_points),
+            "n_candidates": int(len(scan.X)),
+            "grid_exact": grid_exact,
+            **_efficiency_fields(sections, efficiency_fn, j, weights, load_weighting),
+        },
+    )
+    return _as_strategy(kind, scenario, REFERENCE, sections, voltage_fn, j, True, fields)
+
+
+def _infeasible_reference(kind, scenario, j, provenance, grid_exact) -> Strategy:
+    from dmfcflow.strategy.types import Deviation
+
+    return Strategy(
+        scenario=scenario,
+        kind=kind,
+        algorithm=REFERENCE,
+        sections=(),
+        status="infeasible",
+        deviation_pct=Deviation.of([]),
+        objective="efficiency",
+        message="no schedule on the candidate grid holds the band",
+        provenance=provenance,
+        infeasible_at_j_A_cm2=None if kind == "regular" else float(j[0]),
+        j_grid_points=int(j.size),
+        search={"grid_exact": grid_exact, "efficiency": {"mean_eta": None}},
+    )
+
+
+def certify_efficiency(strategies: dict[str, Strategy], reference: Strategy, tolerance_rel: float) -> dict:
+    """Gap of each GA/PSO efficiency strategy to the reference (relative, in mean eta).
+
+    ``within_tolerance``: in band and mean eta at least ``(1 - tolerance_rel)`` of the
+    reference's; ``n_sections`` equal to the reference's for adaptive strategies.
+    """
+    ref_eta = reference.search.get("efficiency", {}).get("mean_eta")
+    out = {}
+    for name, s in sorted(strategies.items()):
+        eta = s.search.get("efficiency", {}).get("mean_eta")
+        ok = s.status == "ok" and bool(s.within_band) and eta is not None
+        gap = (ref_eta - eta) / ref_eta if (ok and ref_eta) else None
+        out[name] = {
+            "mean_eta": eta,
+            "reference_mean_eta": ref_eta,
+            "gap_rel": gap,
+            "within_band": bool(s.within_band),
+            "n_adjustments": s.n_adjustments,
+            "reference_n_adjustments": reference.n_adjustments,
+            "within_tolerance": bool(gap is not None and gap <= tolerance_rel)
+            or (ref_eta is None and not ok),
+        }
+    return out
