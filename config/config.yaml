@@ -114,6 +114,38 @@ scenarios:
   paper_baseline: {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 20.0}
   tight_band: {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 15.0}
   wide_range: {V_set_V: 0.30, j_min_A_cm2: 0.015, j_max_A_cm2: 0.065, band_pct: 20.0}
+  # The paper's requirement with the efficiency objective: the most efficient way to hold
+  # +-20 % (objective: deviation is the default, the paper's).
+  paper_baseline_efficiency:
+    {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 20.0, objective: efficiency}
+
+# Scenarios with objective: efficiency maximise the mean efficiency over [j_min, j_max]
+# weighted by the load distribution (uniform, or {kind: weights, j_A_cm2, weight}),
+# with the band as a hard constraint; adaptive ones use the fewest sections that hold it.
+objectives:
+  load_weighting: uniform
+  max_sections: 4
+
+# Trade-off fronts per scenario: regular (NSGA-II + grid scan) and adaptive (best
+# efficiency for 0..max_adjustments adjustments).
+fronts:
+  pop_size: 40
+  n_gen: 40
+  max_adjustments: 3
+
+# Requirement maps: V_set x band (x j ranges), solved in chunks over a shared grid.
+sweeps:
+  requirement_map:
+    V_set_V: {start: 0.20, stop: 0.45, num: 20}
+    band_pct: {start: 5.0, stop: 30.0, num: 10}
+    j_min_A_cm2: 0.02
+    j_max_A_cm2: 0.06
+    chunk_size: 50
+    grid_points: 9
+    j_grid_points: 21
+    max_adjustments: 3
+    polish_rounds: 3
+    certify_factor: 4
 
 # The paper's two unoptimised cases (Table 2), drawn beside the strategies.
 reference_cases:

@@ -9,6 +9,7 @@ STRATEGY_DIR = "results/strategy/{scenario}"
 rule strategy_solve:
     input:
         coefficients=ACTIVE_COEFFICIENTS,
+        crossover=lambda w: objective_inputs(w),
     output:
         f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
     log:
@@ -28,6 +29,7 @@ rule strategy_solve:
         ),
         scenario=lambda w: config["scenarios"][w.scenario],
         bounds=config["bounds"],
+        objective=lambda w: objective_params(w),
     script:
         "../scripts/strategy_solve.py"
 
@@ -35,6 +37,7 @@ rule strategy_solve:
 rule strategy_certify:
     input:
         coefficients=ACTIVE_COEFFICIENTS,
+        crossover=lambda w: objective_inputs(w),
         regular=lambda w: expand(
             f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
             scenario=w.scenario,
@@ -59,6 +62,7 @@ rule strategy_certify:
         tolerance_rel=config["optimisation"]["tolerance_rel"],
         scenario=lambda w: config["scenarios"][w.scenario],
         bounds=config["bounds"],
+        objective=lambda w: objective_params(w),
     script:
         "../scripts/strategy_certify.py"
 

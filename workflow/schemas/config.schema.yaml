@@ -20,6 +20,34 @@ definitions:
       C_M_mol_L: {type: number, description: methanol feed concentration (mol/L)}
       F_M_ccm: {type: number, description: methanol solution feed (cm3/min)}
       F_A_sccm: {type: number, description: air flow (sccm)}
+  load_weighting:
+    description: >-
+      Load distribution weighting the mean efficiency over current density: "uniform",
+      {kind: uniform}, {kind: weights, j_A_cm2: [...], weight: [...]} (interpolated), or a
+      load-profile kind registered by the load-cycle stage.
+    default: uniform
+    oneOf:
+      - {type: string, enum: [uniform]}
+      - type: object
+        required: [kind]
+        additionalProperties: false
+        properties:
+          kind: {type: string, description: uniform, weights, or a load-profile kind.}
+          j_A_cm2: {type: array, items: {type: number}, description: Current densities (A/cm2).}
+          weight: {type: array, items: {type: number, minimum: 0}, description: Weights (-).}
+          profile: {type: string, description: Name of a load profile (load-profile kinds).}
+  axis:
+    description: A sweep axis -- a number, a list, or {start, stop, num} (evenly spaced, ends in).
+    oneOf:
+      - {type: number}
+      - {type: array, items: {type: number}, minItems: 1}
+      - type: object
+        additionalProperties: false
+        required: [start, stop, num]
+        properties:
+          start: {type: number, description: First value.}
+          stop: {type: number, description: Last value.}
+          num: {type: integer, minimum: 1, description: Number of values.}
 properties:
   raw_dir:
     type: string
@@ -350,6 +378,16 @@ properties:
             Design margin (percentage points): the optimisers hold +-(band_pct - margin_pct)
             so that model-plant mismatch does not carry the cell out of the band; results
             are reported against band_pct.
+        objective:
+          type: string
+          enum: [deviation, efficiency]
+          default: deviation
+          description: >-
+            What the strategies optimise: "deviation" (the paper's: minimise the voltage
+            deviation) or "efficiency" (maximise the load-weighted mean efficiency over
+            [j_min, j_max] with the band as a hard constraint).
+        load_weighting:
+          $ref: "#/definitions/load_weighting"
     propertyNames:
       pattern: "^[A-Za-z][A-Za-z0-9_]*$"
 
@@ -531,3 +569,99 @@ properties:
         type: string
         description: Jupyter kernel name papermill runs the notebooks with.
         default: python3
+
+  objectives:
+    type: object
+    description: Settings of scenarios with objective efficiency.
+    additionalProperties: false
+    default: {}
+    properties:
+      load_weighting:
+        $ref: "#/definitions/load_weighting"
+      max_sections:
+        type: integer
+        minimum: 1
+        default: 4
+        description: >-
+          Most sections an efficiency-objective adaptive strategy may use when no fewer
+          hold the band (otherwise it uses the fewest the reference scan needs).
+
+  fronts:
+    type: object
+    description: Trade-off fronts per scenario (regular NSGA-II; adaptive per adjustments).
+    additionalProperties: false
+    default: {}
+    properties:
+      pop_size:
+        type: integer
+        minimum: 4
+        default: 40
+        description: NSGA-II population of the regular front.
+      n_gen:
+        type: integer
+        minimum: 1
+        default: 40
+        description: NSGA-II generations of the regular front.
+      max_adjustments:
+        type: integer
+        minimum: 0
+        default: 3
+        description: Largest number of adjustments of the adaptive front (0..N).
+
+  sweeps:
+    type: object
+    description: >-
+      Requirement maps: each entry is a grid of scenarios V_set x band (x j ranges),
+      solved in independent chunks (results/sweeps/{name}/chunk_{i}.csv, map.csv, map.png).
+    default: {}
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [V_set_V, band_pct]
+      properties:
+        V_set_V: {$ref: "#/definitions/axis", description: Voltage set points (V).}
+        band_pct: {$ref: "#/definitions/axis", description: Bands (+- percent of V_set).}
+        j_min_A_cm2:
+          type: number
+          default: 0.02
+          description: Lowest load current density (A/cm2) when j_ranges_A_cm2 is absent.
+        j_max_A_cm2:
+          type: number
+          default: 0.06
+          description: Highest load current density (A/cm2) when j_ranges_A_cm2 is absent.
+        j_ranges_A_cm2:
+          type: array
+          items: {$ref: "#/definitions/range"}
+          description: Optional third axis, a list of [j_min, j_max] pairs (A/cm2).
+        chunk_size:
+          type: integer
+          minimum: 1
+          default: 50
+          description: Scenarios per chunk job.
+        grid_points:
+          type: integer
+          minimum: 2
+          default: 9
+          description: Candidate operating points per axis of the shared grid.
+        j_grid_points:
+          type: integer
+          minimum: 2
+          default: 21
+          description: Points of the current-density grid of each scenario.
+        max_adjustments:
+          type: integer
+          minimum: 0
+          default: 3
+          description: Most adjustments the map resolves (beyond, feasibility only).
+        polish_rounds:
+          type: integer
+          minimum: 0
+          default: 3
+          description: Rounds of the shrinking local grid that polishes the regular deviation.
+        certify_factor:
+          type: integer
+          minimum: 1
+          default: 4
+          description: Denser current-density grid (x) on which each cell's schedule is re-checked.

@@ -1,4 +1,8 @@
-"""Reference search (grid + scipy polish; greedy covering), GA/PSO gaps -> certification.json."""
+"""Reference search (grid + scipy polish; greedy covering), GA/PSO gaps -> certification.json.
+
+For ``objective: efficiency`` the references are the grid-exact efficiency optima (dynamic
+programming over switch points, SLSQP-polished); the gaps are in mean efficiency.
+"""
 
 from dmfcflow.strategy import (
     Strategy,
@@ -7,6 +11,7 @@ from dmfcflow.strategy import (
     reference_adaptive,
     reference_regular,
 )
+from dmfcflow.strategy.efficient import certify_efficiency_documents, efficiency_setup
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
 from dmfcflow.workflow_support import run, write_json
 
@@ -23,9 +28,23 @@ def main(snakemake):
         grid_points=p.reference_grid_points,
         coefficients_sha256=coefficients_digest(coefficients),
     )
-    ref_regular = reference_regular(scenario, voltage_fn, bounds, **grid)
-    ref_adaptive = reference_adaptive(scenario, voltage_fn, bounds, **grid, w1=p.w1, w2=p.w2)
-    result = certify(regular, adaptive, ref_regular, ref_adaptive, p.tolerance_rel)
+    if p.objective:
+        setup = efficiency_setup(
+            "regular",
+            scenario,
+            voltage_fn,
+            bounds,
+            snakemake.input.crossover[0],
+            p.objective,
+            p.j_grid_points,
+        )["efficiency"]
+        result = certify_efficiency_documents(
+            scenario, voltage_fn, bounds, setup, regular, adaptive, grid, p.objective, p.tolerance_rel
+        )
+    else:
+        ref_regular = reference_regular(scenario, voltage_fn, bounds, **grid)
+        ref_adaptive = reference_adaptive(scenario, voltage_fn, bounds, **grid, w1=p.w1, w2=p.w2)
+        result = certify(regular, adaptive, ref_regular, ref_adaptive, p.tolerance_rel)
     write_json(result, snakemake.output[0])
 
 

@@ -311,3 +311,80 @@ def certify_efficiency(strategies: dict[str, Strategy], reference: Strategy, tol
             or (ref_eta is None and not ok),
         }
     return out
+
+
+def efficiency_setup(
+    kind: str,
+    scenario: Scenario,
+    voltage_fn: VoltageFn,
+    bounds: DecisionBounds,
+    crossover_path,
+    settings: dict,
+    j_grid_points: int,
+) -> dict:
+    """Keyword arguments of :func:`~dmfcflow.strategy.kinds.solve_strategy` for
+    ``objective: efficiency``, from the crossover model file and the objective settings
+    ``{LHV_kJ_mol, load_weighting, reference_grid_points, max_sections}``. The adaptive
+    section count is the fewest the reference scan needs (``max_sections`` if none holds)."""
+    from dmfcflow.model.crossover import CrossoverModel
+    from dmfcflow.strategy.objectives import load_weights, model_efficiency_fn
+
+    efficiency_fn = model_efficiency_fn(
+        voltage_fn, CrossoverModel.from_json(crossover_path), settings["LHV_kJ_mol"]
+    )
+    j = scenario.j_grid(j_grid_points)
+    weights = load_weights(settings.get("load_weighting"), j)
+    spec = dict(efficiency_fn=efficiency_fn, weights=weights)
+    spec["load_weighting"] = settings.get("load_weighting") or "uniform"
+    if kind == "adaptive":
+        scan = GridScan.build(
+            voltage_fn, efficiency_fn, bounds, settings["reference_grid_points"], j, weights
+        )
+        K = minimal_sections(scan, scenario, settings["max_sections"])
+        spec["n_sections"] = K or settings["max_sections"]
+    return {"objective": "efficiency", "efficiency": spec}
+
+
+def certify_efficiency_documents(
+    scenario, voltage_fn, bounds, setup, regular, adaptive, grid, settings, tolerance_rel
+) -> dict:
+    """certification.json of an efficiency scenario (same layout as the deviation one).
+
+    Per algorithm and kind: the mean-efficiency gap to the reference (``gap_rel``), its
+    deviation and adjustments; ``minimal`` as for the deviation objective.
+    """
+    efficiency_fn, weights = setup["efficiency_fn"], setup["weights"]
+    j = scenario.j_grid(grid["j_grid_points"])
+    scan = GridScan.build(
+        voltage_fn, efficiency_fn, bounds, grid["grid_points"], j, weights
+    )
+    refs = {
+        kind: reference_efficiency(
+            kind, scenario, voltage_fn, efficiency_fn, bounds, weights=weights,
+            max_sections=settings["max_sections"], load_weighting=setup["load_weighting"],
+            scan=scan, **grid,
+        )
+        for kind in ("regular", "adaptive")
+    }
+    algos: dict = {}
+    for kind, found in (("regular", regular), ("adaptive", adaptive)):
+        for name, gap in certify_efficiency(found, refs[kind], tolerance_rel).items():
+            s, ref = found[name], refs[kind]
+            gap.update(
+                max_abs_pct=s.deviation_pct.max_abs,
+                reference_max_abs_pct=ref.deviation_pct.max_abs,
+                status=s.status,
+                reference_status=ref.status,
+                minimal=(s.n_adjustments <= ref.n_adjustments) if ref.status == "ok" else None,
+            )
+            algos.setdefault(name, {})[kind] = gap
+    return {
+        "scenario": scenario.name,
+        "objective": "efficiency",
+        "tolerance_rel": tolerance_rel,
+        "reference": {k: r.to_json() for k, r in refs.items()},
+        "algorithms": algos,
+        "all_targets_met": bool(
+            all(g["within_tolerance"] for e in algos.values() for g in e.values())
+        ),
+    }

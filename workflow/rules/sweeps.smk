@@ -1,0 +1,59 @@
+# Requirement maps (config sweeps.<name>): a grid of scenarios V_set x band (x j range),
+# solved in independent chunks over a shared candidate grid. Each chunk job gets only its
+# own scenario list as a param, so editing a sweep reruns only the chunks that changed.
+from dmfcflow.sweeps.grid import chunk_scenarios, n_chunks, sweep_settings
+
+SWEEPS = config.get("sweeps") or {}
+SWEEP_DIR = "results/sweeps/{sweep}"
+
+
+wildcard_constraints:
+    chunk=r"\d+",
+
+
+def sweep_chunks(wildcards):
+    spec = SWEEPS[wildcards.sweep]
+    n = n_chunks(wildcards.sweep, spec)
+    return expand(f"{SWEEP_DIR}/chunk_{{chunk}}.csv", sweep=wildcards.sweep, chunk=range(n))
+
+
+rule sweep_chunk:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+        crossover="results/fit/crossover.json",
+    output:
+        f"{SWEEP_DIR}/chunk_{{chunk}}.csv",
+    log:
+        "logs/sweeps/{sweep}/chunk_{chunk}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenarios=lambda w: chunk_scenarios(w.sweep, SWEEPS[w.sweep], int(w.chunk)),
+        settings=lambda w: sweep_settings(SWEEPS[w.sweep]),
+        bounds=config["bounds"],
+        LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
+    script:
+        "../scripts/sweep_chunk.py"
+
+
+rule sweep_map:
+    input:
+        chunks=sweep_chunks,
+    output:
+        table=f"{SWEEP_DIR}/map.csv",
+        summary=f"{SWEEP_DIR}/map.json",
+        figure=report(
+            f"{SWEEP_DIR}/map.png",
+            caption="../report/sweep_map.rst",
+            category="9 Requirement maps",
+            subcategory="{sweep}",
+        ),
+    log:
+        "logs/sweeps/{sweep}/map.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    script:
+        "../scripts/sweep_map.py"
+
+
+STAGE_TARGETS["sweeps"] = expand(f"{SWEEP_DIR}/map.csv", sweep=list(SWEEPS))

@@ -1,0 +1,58 @@
+"""Trade-off fronts of one scenario -> front_regular.csv, front_adaptive.csv, front_marks.csv,
+front.png (regular: NSGA-II + grid scan; adaptive: best efficiency per adjustments)."""
+
+import pandas as pd
+
+from dmfcflow.model.crossover import CrossoverModel
+from dmfcflow.paper import operating_point, paper
+from dmfcflow.strategy import OperatingPoint, Strategy, model_voltage_fn
+from dmfcflow.strategy.fronts import (
+    RegularFrontProblem,
+    adaptive_front,
+    plot_fronts,
+    regular_front_nsga2,
+    regular_front_scan,
+    strategy_marks,
+)
+from dmfcflow.strategy.io import check_cases, load_coefficients, scenario_and_bounds
+from dmfcflow.strategy.objectives import load_weights, model_efficiency_fn
+from dmfcflow.strategy.scan import GridScan
+from dmfcflow.workflow_support import run, write_csv
+
+
+def main(snakemake):
+    p = snakemake.params
+    scenario, bounds = scenario_and_bounds(snakemake.wildcards.scenario, p.scenario, p.bounds)
+    voltage_fn = model_voltage_fn(load_coefficients(snakemake.input.coefficients))
+    crossover = CrossoverModel.from_json(snakemake.input.crossover)
+    efficiency_fn = model_efficiency_fn(voltage_fn, crossover, p.LHV_kJ_mol)
+    j = scenario.j_grid(p.j_grid_points)
+    weights = load_weights(p.load_weighting, j)
+    scan = GridScan.build(voltage_fn, efficiency_fn, bounds, p.reference_grid_points, j, weights)
+    problem = RegularFrontProblem(scenario, voltage_fn, efficiency_fn, bounds, j, weights)
+    nsga = regular_front_nsga2(problem, p.fronts["pop_size"], p.fronts["n_gen"], p.seed)
+    regular = pd.concat([nsga, regular_front_scan(scan, scenario.V_set_V)], ignore_index=True)
+    adaptive = adaptive_front(
+        scan,
+        scenario,
+        voltage_fn,
+        efficiency_fn,
+        bounds,
+        max_adjustments=p.fronts["max_adjustments"],
+        grid_points=p.reference_grid_points,
+    )
+    cases = {f"paper Table 2 {k}": v for k, v in check_cases(p.reference_cases).items()}
+    cases["paper regular optimum (GA)"] = OperatingPoint.from_vector(
+        operating_point(paper()["regular_optimum"])
+    )
+    strategies = [Strategy.from_json(path) for path in snakemake.input.strategies]
+    marks = strategy_marks(strategies, cases, scenario, voltage_fn, efficiency_fn, j, weights)
+    write_csv(regular, snakemake.output.regular)
+    write_csv(adaptive, snakemake.output.adaptive)
+    write_csv(marks, snakemake.output.marks)
+    plot_fronts(
+        regular, adaptive, marks, scenario.band_pct, snakemake.output.figure, scenario.name
+    )
+
+
+run(snakemake, main)
