@@ -6,6 +6,11 @@ mol/(s cm2); V in V, j in A/cm2, LHV in J/mol, so eta is dimensionless (a fracti
 Equivalently ``eta = (V / V_LHV) * N_cons / (N_cons + N_cross)``: voltage efficiency
 times fuel utilisation, with ``V_LHV = LHV / (6 F)`` = 1.102 V for 638 kJ/mol.
 
+A point is **valid** when the voltage is positive and 0 <= eta <= 1
+(:func:`dmfcflow.strategy.objectives.efficiency_valid`); invalid points (e.g. a model
+curve past its limiting current, V <= 0, eta < 0) stay in the table flagged
+``valid = False`` but never enter a mean or a figure.
+
 Crossover comes either from the fitted crossover sub-model (any object with
 ``flux_mol_s_cm2(j_A_cm2, T_K, C_M_mol_L)`` or a callable with that signature) or, for a
 measured efficiency, from the cathode-exhaust CO2: every methanol molecule that
@@ -26,6 +31,7 @@ from dmfcflow.model.constants import (
 )
 from dmfcflow.model.crossover import flux_from_co2
 from dmfcflow.model.quantities import OPERATING_POINT, label
+from dmfcflow.strategy.objectives import efficiency_valid
 
 CURVE_COLUMNS = ("strategy", "algorithm", "j_A_cm2", "V_V", "T_K", "C_M_mol_L")
 
@@ -119,6 +125,7 @@ def efficiency_along_curves(
     out["voltage_efficiency"] = out["V_V"].to_numpy(dtype=float) / voltage_equivalent_V(LHV_kJ_mol)
     out["fuel_utilisation"] = utilisation
     out["eta"] = energy_efficiency(out["V_V"].to_numpy(dtype=float), j, N_cross, LHV_kJ_mol)
+    out["valid"] = efficiency_valid(out["V_V"].to_numpy(dtype=float), out["eta"].to_numpy(float))
     return out
 
 
@@ -143,31 +150,56 @@ def mean_over_current(j_A_cm2, values) -> float:
     return float(np.trapezoid(v, j) / width)
 
 
+def _valid_mask(frame: pd.DataFrame) -> np.ndarray:
+    if "valid" in frame.columns:
+        return frame["valid"].to_numpy(dtype=bool)
+    return efficiency_valid(frame["V_V"], frame["eta"]) if "V_V" in frame else np.isfinite(
+        frame["eta"].to_numpy(dtype=float)
+    )
+
+
 def efficiency_summary(frame: pd.DataFrame) -> list[dict]:
-    """Per (strategy, algorithm): current-averaged mean eta, range, ends and NaN count."""
+    """Per (strategy, algorithm): current-averaged mean eta, range, ends and validity.
+
+    Only valid points (V > 0, 0 <= eta <= 1) are averaged; ``n_invalid`` counts the others
+    and ``complete`` says whether the whole curve is valid (a partial mean covers
+    ``[j_valid_min, j_valid_max]`` only). The voltage efficiency V / V_LHV and the Faradaic
+    efficiency (fuel utilisation N_cons / (N_cons + N_cross)) are averaged the same way.
+    """
     _require(frame, ("strategy", "algorithm", "j_A_cm2", "eta"), "efficiency table")
     rows = []
     for (strategy, algorithm), group in frame.groupby(["strategy", "algorithm"], sort=False):
         j = group["j_A_cm2"].to_numpy(dtype=float)
-        eta = group["eta"].to_numpy(dtype=float)
+        valid = _valid_mask(group)
+        eta = np.where(valid, group["eta"].to_numpy(dtype=float), np.nan)
         finite = np.isfinite(eta)
         first = int(np.argmin(j))
         last = len(j) - 1 - int(np.argmax(j[::-1]))
-        rows.append(
-            {
-                "strategy": str(strategy),
-                "algorithm": str(algorithm),
-                "mean_eta": mean_over_current(j, eta),
-                "min_eta": float(np.min(eta[finite])) if finite.any() else float("nan"),
-                "max_eta": float(np.max(eta[finite])) if finite.any() else float("nan"),
-                "eta_at_j_min": float(eta[first]),
-                "eta_at_j_max": float(eta[last]),
-                "j_min_A_cm2": float(np.min(j)),
-                "j_max_A_cm2": float(np.max(j)),
-                "n_points": int(len(j)),
-                "n_undefined": int((~finite).sum()),
-            }
-        )
+        row = {
+            "strategy": str(strategy),
+            "algorithm": str(algorithm),
+            "mean_eta": mean_over_current(j, eta),
+            "min_eta": float(np.min(eta[finite])) if finite.any() else float("nan"),
+            "max_eta": float(np.max(eta[finite])) if finite.any() else float("nan"),
+            "eta_at_j_min": float(eta[first]),
+            "eta_at_j_max": float(eta[last]),
+            "j_min_A_cm2": float(np.min(j)),
+            "j_max_A_cm2": float(np.max(j)),
+            "n_points": int(len(j)),
+            "n_undefined": int((~finite).sum()),
+        }
+        for column, key in (
+            ("voltage_efficiency", "mean_voltage_efficiency"),
+            ("fuel_utilisation", "mean_faradaic_efficiency"),
+        ):
+            if column in group.columns:
+                values = np.where(valid, group[column].to_numpy(dtype=float), np.nan)
+                row[key] = mean_over_current(j, values)
+        row["n_invalid"] = int((~valid).sum())
+        row["complete"] = bool(valid.all())
+        row["j_valid_min_A_cm2"] = float(np.min(j[valid])) if valid.any() else float("nan")
+        row["j_valid_max_A_cm2"] = float(np.max(j[valid])) if valid.any() else float("nan")
+        rows.append(row)
     return rows
 
 
@@ -294,18 +326,24 @@ def plot_efficiency(table: pd.DataFrame, summary: list[dict], path, title: str =
         else:
             style = dict(color="0.45", ls=case_styles[n_case % 3], lw=1.1)
             n_case += 1
-        ax.plot(
-            group["j_A_cm2"], 100 * group["eta"], label=_curve_label(strategy, algorithm), **style
-        )
+        shown = np.where(_valid_mask(group), 100 * group["eta"].to_numpy(dtype=float), np.nan)
+        ax.plot(group["j_A_cm2"], shown, label=_curve_label(strategy, algorithm), **style)
     ax.set(
         xlabel=label("j_A_cm2"), ylabel=r"$\eta$ (%)", title=title or "Energy conversion efficiency"
     )
     ax.legend(fontsize=7)
-    labels = [_curve_label(r["strategy"], r["algorithm"]) for r in summary]
+    labels = [
+        _curve_label(r["strategy"], r["algorithm"]) + ("" if r.get("complete", True) else " *")
+        for r in summary
+    ]
     means = [100 * r["mean_eta"] if r["mean_eta"] is not None else np.nan for r in summary]
     bars = bx.barh(labels[::-1], means[::-1], color="C0")
     bx.bar_label(bars, fmt="%.2f", fontsize=7, padding=2)
-    bx.set(xlabel="mean η over j (%)", title="Mean efficiency")
+    partial = any(not r.get("complete", True) for r in summary)
+    bx.set(
+        xlabel="mean η over j (%)" + (" (* valid part only)" if partial else ""),
+        title="Mean efficiency",
+    )
     fig.tight_layout()
     savefig(fig, path)
 

@@ -22,7 +22,9 @@ def _band(ax, scenario: Scenario):
 def _plot_pieces(ax, frame: pd.DataFrame, label: str, color, ls="-"):
     first = True
     for _, piece in frame.groupby("section", sort=True):
-        ax.plot(piece["j_A_cm2"], piece["V_V"], color=color, ls=ls, label=label if first else None)
+        # V <= 0 is not a result (past the limiting current): never drawn
+        V = piece["V_V"].where(piece["V_V"] > 0)
+        ax.plot(piece["j_A_cm2"], V, color=color, ls=ls, label=label if first else None)
         first = False
 
 

@@ -31,6 +31,9 @@ from dmfcflow.strategy.problems import DecisionBounds, VoltageFn, relative_devia
 from dmfcflow.strategy.reference import candidate_grid, run_ends
 
 BATCH = 4096
+#: Relative shrink of the band inside the SLSQP polish, so that the polished optimum (on
+#: the band constraint) stays within the band after rounding.
+POLISH_BAND_SHRINK = 1e-9
 
 
 @dataclass
@@ -174,7 +177,8 @@ def polish_efficiency(
 
     def feasible_value(u):
         integral, dev, ok = evaluate(u)
-        return integral if ok and np.all(np.abs(dev) <= band + 1e-12) else -np.inf
+        # strictly inside the band as the strategies report it (percent of V_set)
+        return integral if ok and np.all(100.0 * np.abs(dev) <= 100.0 * band) else -np.inf
 
     u0 = (np.asarray(x0, dtype=float) - bounds.xl) / span
     f0 = feasible_value(u0)
@@ -186,7 +190,8 @@ def polish_efficiency(
     def margin(u):
         _, dev, ok = evaluate(u)
         d = np.where(np.isfinite(dev), dev, 10.0)
-        return np.concatenate([band - d, band + d]) if ok else -np.ones(2 * d.size)
+        held = band * (1.0 - POLISH_BAND_SHRINK)
+        return np.concatenate([held - d, held + d]) if ok else -np.ones(2 * d.size)
 
     res = minimize(
         fun,

@@ -1,0 +1,197 @@
+"""Efficiency objective, trade-off fronts and requirement maps on toy models with known answers."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dmfcflow.analysis.efficiency import efficiency_along_curves, efficiency_summary, plot_efficiency
+from dmfcflow.strategy import DecisionBounds, Scenario, solve_strategy
+from dmfcflow.strategy.efficient import reference_efficiency
+from dmfcflow.strategy.fronts import (
+    RegularFrontProblem,
+    nondominated,
+    regular_front_nsga2,
+    regular_front_scan,
+)
+from dmfcflow.strategy.objectives import (
+    efficiency_valid,
+    load_weights,
+    mean_efficiency,
+    schedule_efficiency,
+)
+from dmfcflow.strategy.scan import GridScan
+from dmfcflow.strategy.types import OperatingPoint, Section
+from dmfcflow.sweeps.grid import chunk_scenarios, n_chunks, sweep_scenarios
+from dmfcflow.sweeps.solve import solve_chunk
+
+BOUNDS = DecisionBounds(np.array([298.0, 0.25, 3.5, 81.2]), np.array([343.0, 2.0, 5.5, 140.8]))
+SPAN = BOUNDS.xu - BOUNDS.xl
+SCEN = Scenario("toy", V_set_V=0.30, j_min_A_cm2=0.02, j_max_A_cm2=0.06, band_pct=20.0)
+FAST = dict(pop_size=40, n_gen=60, seed=3, j_grid_points=41, restarts=1)
+
+
+def _u(X):
+    return (np.atleast_2d(X) - BOUNDS.xl) / SPAN
+
+
+def toy_voltage(X, j):
+    """V = 0.2 + 0.2 u_T - 1.0 j (V), u_T = (T - 298) / 45."""
+    u = _u(X)
+    return 0.2 + 0.2 * u[:, :1] - 1.0 * np.asarray(j)[None, :]
+
+
+def toy_efficiency(X, j):
+    """eta = 0.05 + 0.1 (1 - u_T) + 0.05 u_C, independent of j."""
+    u = _u(X)
+    eta = 0.05 + 0.1 * (1.0 - u[:, :1]) + 0.05 * u[:, 1:2]
+    return np.broadcast_to(eta, (u.shape[0], np.asarray(j).size)).copy()
+
+
+def _mean_eta(strategy):
+    return strategy.search["efficiency"]["mean_eta"]
+
+
+# Regular, +-20 % around 0.30 V on [0.02, 0.06]: V(0.02) <= 0.36 gives u_T <= 0.9 and
+# V(0.06) >= 0.24 gives u_T >= 0.5; eta falls with u_T and rises with u_C, so the optimum is
+# u_T = 0.5 (T = 320.5 K), u_C = 1 (2 M): eta = 0.05 + 0.05 + 0.05 = 0.15.
+REGULAR_OPTIMUM = 0.15
+# Two sections switching at s: the first needs u_T >= 0.2 + 5 s (V(s) >= 0.24), the second
+# u_T >= 0.5 (V(0.06) >= 0.24). With u_T = 0.2 + 5 s in the first, the gain over 0.15 is
+# (s - 0.02)(0.03 - 0.5 s), largest at s = 0.04: mean = 0.15 + 0.02 x 0.01 / 0.04 = 0.155.
+ADAPTIVE_OPTIMUM = 0.155
+
+
+@pytest.mark.parametrize("algorithm", ["GA", "PSO"])
+def test_regular_efficiency_finds_the_analytic_optimum(algorithm):
+    w = load_weights("uniform", SCEN.j_grid(FAST["j_grid_points"]))
+    s = solve_strategy(
+        "regular",
+        SCEN,
+        toy_voltage,
+        BOUNDS,
+        algorithm,
+        objective="efficiency",
+        efficiency=dict(efficiency_fn=toy_efficiency, weights=w),
+        **FAST,
+    )
+    assert s.objective == "efficiency" and s.within_band
+    assert _mean_eta(s) == pytest.approx(REGULAR_OPTIMUM, rel=0.005)
+    assert s.sections[0].point.T_K == pytest.approx(320.5, abs=0.5)
+
+
+def test_adaptive_efficiency_and_reference_find_the_analytic_optimum():
+    j = SCEN.j_grid(FAST["j_grid_points"])
+    w = load_weights(None, j)
+    ref = reference_efficiency(
+        "adaptive", SCEN, toy_voltage, toy_efficiency, BOUNDS, weights=w,
+        j_grid_points=j.size, grid_points=11, n_sections=2,
+    )
+    assert _mean_eta(ref) == pytest.approx(ADAPTIVE_OPTIMUM, rel=0.005)
+    assert ref.switch_points_A_cm2 == [pytest.approx(0.04)]
+    s = solve_strategy(
+        "adaptive", SCEN, toy_voltage, BOUNDS, "GA", objective="efficiency",
+        efficiency=dict(efficiency_fn=toy_efficiency, weights=w, n_sections=2), **FAST,
+    )
+    assert s.status == "ok" and s.n_adjustments == 1
+    assert _mean_eta(s) == pytest.approx(ADAPTIVE_OPTIMUM, rel=0.005)
+
+
+def test_load_weights_shift_the_mean():
+    j = np.linspace(0.02, 0.06, 5)
+    eta = np.array([[0.1, 0.1, 0.2, 0.2, 0.2]])
+    uniform = mean_efficiency(eta, j, load_weights("uniform", j))[0]
+    heavy_low = load_weights({"kind": "weights", "j_A_cm2": [0.02, 0.06], "weight": [1.0, 0.0]}, j)
+    assert heavy_low[0] == 1 and heavy_low[-1] == 0
+    assert mean_efficiency(eta, j, heavy_low)[0] < uniform
+
+
+def test_fronts_are_non_dominated():
+    j = SCEN.j_grid(21)
+    w = load_weights(None, j)
+    scan = GridScan.build(toy_voltage, toy_efficiency, BOUNDS, 5, j, w)
+    problem = RegularFrontProblem(SCEN, toy_voltage, toy_efficiency, BOUNDS, j, w)
+    for front in (regular_front_scan(scan, 0.3), regular_front_nsga2(problem, 20, 15, 1)):
+        d = front["max_abs_deviation_pct"].to_numpy()
+        e = front["mean_eta_pct"].to_numpy()
+        assert len(front) >= 2
+        for a, b in itertools.permutations(range(len(front)), 2):
+            dominates = d[a] <= d[b] and e[a] >= e[b] and (d[a] < d[b] or e[a] > e[b])
+            assert not dominates, (front.iloc[a], front.iloc[b])
+    mask = nondominated([1.0, 2.0, 2.0, np.nan], [1.0, 0.5, 3.0, 9.0])
+    assert mask.tolist() == [True, False, True, False]
+
+
+def steep_voltage(X, j):
+    """V = 0.15 + 0.2 u_T + 0.1 u_C - 3 j: regular strategies fail narrow bands."""
+    u = _u(X)
+    return 0.15 + 0.2 * u[:, :1] + 0.1 * u[:, 1:2] - 3.0 * np.asarray(j)[None, :]
+
+
+def _brute_force_min_adjustments(V, V_set, band):
+    """Fewest sections over all switch positions on the grid (each section must be in band
+    on every grid point for one candidate); None if no schedule exists."""
+    inband = np.abs(V - V_set) / V_set <= band
+    m = V.shape[1]
+    for K in range(1, m):
+        for inner in itertools.combinations(range(1, m - 1), K - 1):
+            idx = (0, *inner, m - 1)
+            if all(inband[:, a : b + 1].all(axis=1).any() for a, b in zip(idx[:-1], idx[1:])):
+                return K - 1
+    return None
+
+
+def test_map_minimal_adjustments_equal_a_brute_force_count():
+    spec = {"V_set_V": [0.22, 0.26, 0.3], "band_pct": [3.0, 8.0, 15.0, 40.0],
+            "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06, "chunk_size": 5}
+    scenarios = sweep_scenarios("toy", spec)
+    assert n_chunks("toy", spec) == 3 and len(chunk_scenarios("toy", spec, 2)) == 2
+    settings = dict(grid_points=3, j_grid_points=7, max_adjustments=6, polish_rounds=0, certify_factor=3)
+    table = solve_chunk(scenarios, steep_voltage, toy_efficiency, BOUNDS, settings)
+    from dmfcflow.strategy.reference import candidate_grid
+
+    X = candidate_grid(BOUNDS, 3)
+    V = steep_voltage(X, np.linspace(0.02, 0.06, 7))
+    counts = []
+    for spec_s, row in zip(scenarios, table.itertuples(), strict=True):
+        expected = _brute_force_min_adjustments(V, spec_s["V_set_V"], spec_s["band_pct"] / 100)
+        got = None if pd.isna(row.min_adjustments) else int(row.min_adjustments)
+        assert got == expected, spec_s
+        assert row.feasible == (expected is not None) and row.certified
+        counts.append(expected)
+    assert len(set(counts)) >= 3  # the grid exercises several answers
+
+
+def test_invalid_efficiency_never_reaches_a_figure_or_a_mean(monkeypatch):
+    j = np.linspace(0.02, 0.06, 9)
+    V = np.array([0.4, 0.3, 0.2, 0.1, 0.0, -0.1, -0.2, -0.3, -0.45])
+    curves = pd.DataFrame({"strategy": "case_1", "algorithm": "none", "j_A_cm2": j, "V_V": V,
+                           "T_K": 323.0, "C_M_mol_L": 0.5})
+    table = efficiency_along_curves(curves, lambda j, T, C: np.full(np.shape(j), 1e-7))
+    assert table["valid"].tolist() == [True] * 4 + [False] * 5
+    (row,) = efficiency_summary(table)
+    assert row["n_invalid"] == 5 and not row["complete"]
+    assert row["min_eta"] > 0
+    ok = table[table["valid"]]
+    assert row["mean_eta"] == pytest.approx(np.trapezoid(ok["eta"], ok["j_A_cm2"]) / 0.015)
+    captured = {}
+    import dmfcflow.report.plotting as plotting
+
+    monkeypatch.setattr(plotting, "savefig", lambda fig, path: captured.setdefault("fig", fig))
+    plot_efficiency(table, [row], "unused.png")
+    line = captured["fig"].axes[0].lines[0].get_ydata()
+    assert np.all(np.isnan(line[4:])) and np.all(line[:4] > 0)
+    # schedules and scans: a single invalid point voids the mean, never averaged
+    section = Section(0.02, 0.06, OperatingPoint(323.0, 0.5, 4.0, 100.0))
+
+    def eff(X, jj):
+        return np.where(np.asarray(jj)[None, :] > 0.05, np.nan, 0.1)
+
+    assert schedule_efficiency([section], eff, j, np.ones_like(j)) == {
+        "mean_eta": None, "n_points": 9, "n_invalid": 2
+    }
+    assert not efficiency_valid(-0.1, 0.2) and not efficiency_valid(0.3, 1.2)
+    assert efficiency_valid(0.3, 0.2)
