@@ -97,7 +97,10 @@ class GridScan:
     def section_table(self, inband: np.ndarray):
         """``S[a, b]``: best weighted eta integral over [j_a, j_b] in band; ``arg`` its candidate."""
         N, m = inband.shape
-        end = run_ends(inband)
+        # only candidates in band on at least one grid interval can hold a section
+        useful = np.flatnonzero((inband[:, :-1] & inband[:, 1:]).any(axis=1))
+        end = run_ends(inband[useful])
+        cum = self.cum[useful]
         S = np.full((m, m), -np.inf)
         arg = np.full((m, m), -1, dtype=int)
         cols = np.arange(m)
@@ -105,12 +108,13 @@ class GridScan:
             cand = np.flatnonzero(end[:, a] > a)
             if cand.size == 0:
                 continue
-            val = self.cum[cand] - self.cum[cand, a : a + 1]
-            ok = (cols[None, :] > a) & (cols[None, :] <= end[cand, a][:, None])
-            val = np.where(ok, val, -np.inf)
+            reach = end[cand, a]
+            b = cols[a + 1 : int(reach.max()) + 1]  # the ends any candidate reaches
+            val = cum[cand][:, b] - cum[cand, a : a + 1]
+            val = np.where(b[None, :] <= reach[:, None], val, -np.inf)
             best = np.argmax(val, axis=0)
-            S[a] = val[best, cols]
-            arg[a] = np.where(np.isfinite(S[a]), cand[best], -1)
+            S[a, b] = val[best, np.arange(b.size)]
+            arg[a, b] = np.where(np.isfinite(S[a, b]), useful[cand[best]], -1)
         return S, arg
 
     def best_schedules(self, V_set_V: float, band: float, max_sections: int) -> list[dict]:

@@ -137,12 +137,13 @@ def _scenario_rows(group, scan, voltage_fn, efficiency_fn, bounds, settings) -> 
     Vv = np.where(scan.valid, scan.V, np.nan)[None]
     with np.errstate(invalid="ignore"):
         inband = (Vv >= lo) & (Vv <= hi)
-    counts = greedy_counts(inband)
+    counts = greedy_counts(inband[:, (inband[:, :, :-1] & inband[:, :, 1:]).any(axis=(0, 2))])
     eta_reg = np.where(regdev <= band[:, None], scan.mean_eta[None, :], -np.inf).max(axis=1)
     rows = []
     n_max = int(settings["max_adjustments"]) + 1
     for s, spec in enumerate(group):
-        entries = scan.best_schedules(V_set[s], band[s], n_max)
+        # greedy 0: no schedule at all, so the dynamic programme is skipped
+        entries = scan.best_schedules(V_set[s], band[s], n_max) if counts[s] > 0 else []
         feasible_K = [e for e in entries if e["mean_eta"] is not None]
         first = feasible_K[0] if feasible_K else None
         best = max(feasible_K, key=lambda e: e["mean_eta"]) if feasible_K else None
