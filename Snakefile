@@ -14,6 +14,7 @@ validate(config, schema="workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/common_objectives.smk"
 
 
 wildcard_constraints:

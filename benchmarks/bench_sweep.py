@@ -51,10 +51,18 @@ def run_size(n: int, cores: int, chunk_size: int) -> dict:
         yaml.safe_dump({"sweeps": {name: sweep_spec(n, chunk_size)}}, fh)
         extra = fh.name
     cmd = [
-        "snakemake", f"-c{cores}", "--quiet", "all",
-        "--configfile", "config/config.yaml", extra,
-        "--allowed-rules", "sweep_chunk", "sweep_map",
-        "--", f"{out}/map.csv",
+        "snakemake",
+        f"-c{cores}",
+        "--quiet",
+        "all",
+        "--configfile",
+        "config/config.yaml",
+        extra,
+        "--allowed-rules",
+        "sweep_chunk",
+        "sweep_map",
+        "--",
+        f"{out}/map.csv",
     ]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, env=os.environ.copy())

@@ -8,7 +8,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dmfcflow.analysis.efficiency import efficiency_along_curves, efficiency_summary, plot_efficiency
+from dmfcflow.analysis.efficiency import (
+    efficiency_along_curves,
+    efficiency_summary,
+    plot_efficiency,
+)
 from dmfcflow.strategy import DecisionBounds, Scenario, solve_strategy
 from dmfcflow.strategy.efficient import reference_efficiency
 from dmfcflow.strategy.fronts import (
@@ -87,14 +91,27 @@ def test_adaptive_efficiency_and_reference_find_the_analytic_optimum():
     j = SCEN.j_grid(FAST["j_grid_points"])
     w = load_weights(None, j)
     ref = reference_efficiency(
-        "adaptive", SCEN, toy_voltage, toy_efficiency, BOUNDS, weights=w,
-        j_grid_points=j.size, grid_points=11, n_sections=2,
+        "adaptive",
+        SCEN,
+        toy_voltage,
+        toy_efficiency,
+        BOUNDS,
+        weights=w,
+        j_grid_points=j.size,
+        grid_points=11,
+        n_sections=2,
     )
     assert _mean_eta(ref) == pytest.approx(ADAPTIVE_OPTIMUM, rel=0.005)
     assert ref.switch_points_A_cm2 == [pytest.approx(0.04)]
     s = solve_strategy(
-        "adaptive", SCEN, toy_voltage, BOUNDS, "GA", objective="efficiency",
-        efficiency=dict(efficiency_fn=toy_efficiency, weights=w, n_sections=2), **FAST,
+        "adaptive",
+        SCEN,
+        toy_voltage,
+        BOUNDS,
+        "GA",
+        objective="efficiency",
+        efficiency=dict(efficiency_fn=toy_efficiency, weights=w, n_sections=2),
+        **FAST,
     )
     assert s.status == "ok" and s.n_adjustments == 1
     assert _mean_eta(s) == pytest.approx(ADAPTIVE_OPTIMUM, rel=0.005)
@@ -145,11 +162,18 @@ def _brute_force_min_adjustments(V, V_set, band):
 
 
 def test_map_minimal_adjustments_equal_a_brute_force_count():
-    spec = {"V_set_V": [0.22, 0.26, 0.3], "band_pct": [3.0, 8.0, 15.0, 40.0],
-            "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06, "chunk_size": 5}
+    spec = {
+        "V_set_V": [0.22, 0.26, 0.3],
+        "band_pct": [3.0, 8.0, 15.0, 40.0],
+        "j_min_A_cm2": 0.02,
+        "j_max_A_cm2": 0.06,
+        "chunk_size": 5,
+    }
     scenarios = sweep_scenarios("toy", spec)
     assert n_chunks("toy", spec) == 3 and len(chunk_scenarios("toy", spec, 2)) == 2
-    settings = dict(grid_points=3, j_grid_points=7, max_adjustments=6, polish_rounds=0, certify_factor=3)
+    settings = dict(
+        grid_points=3, j_grid_points=7, max_adjustments=6, polish_rounds=0, certify_factor=3
+    )
     table = solve_chunk(scenarios, steep_voltage, toy_efficiency, BOUNDS, settings)
     from dmfcflow.strategy.reference import candidate_grid
 
@@ -168,8 +192,16 @@ def test_map_minimal_adjustments_equal_a_brute_force_count():
 def test_invalid_efficiency_never_reaches_a_figure_or_a_mean(monkeypatch):
     j = np.linspace(0.02, 0.06, 9)
     V = np.array([0.4, 0.3, 0.2, 0.1, 0.0, -0.1, -0.2, -0.3, -0.45])
-    curves = pd.DataFrame({"strategy": "case_1", "algorithm": "none", "j_A_cm2": j, "V_V": V,
-                           "T_K": 323.0, "C_M_mol_L": 0.5})
+    curves = pd.DataFrame(
+        {
+            "strategy": "case_1",
+            "algorithm": "none",
+            "j_A_cm2": j,
+            "V_V": V,
+            "T_K": 323.0,
+            "C_M_mol_L": 0.5,
+        }
+    )
     table = efficiency_along_curves(curves, lambda j, T, C: np.full(np.shape(j), 1e-7))
     assert table["valid"].tolist() == [True] * 4 + [False] * 5
     (row,) = efficiency_summary(table)
@@ -191,7 +223,9 @@ def test_invalid_efficiency_never_reaches_a_figure_or_a_mean(monkeypatch):
         return np.where(np.asarray(jj)[None, :] > 0.05, np.nan, 0.1)
 
     assert schedule_efficiency([section], eff, j, np.ones_like(j)) == {
-        "mean_eta": None, "n_points": 9, "n_invalid": 2
+        "mean_eta": None,
+        "n_points": 9,
+        "n_invalid": 2,
     }
     assert not efficiency_valid(-0.1, 0.2) and not efficiency_valid(0.3, 1.2)
     assert efficiency_valid(0.3, 0.2)

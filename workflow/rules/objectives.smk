@@ -1,38 +1,5 @@
 # Efficiency objective (per scenario `objective: efficiency`), trade-off fronts per scenario,
 # and the comparison of both objectives with the paper's efficiency claims (Sec. 4.2, Fig. 9).
-OBJECTIVES = config.get("objectives") or {}
-FRONTS = config.get("fronts") or {}
-
-
-def scenario_objective(name):
-    return config["scenarios"][name].get("objective", "deviation")
-
-
-def scenario_load_weighting(name):
-    return config["scenarios"][name].get(
-        "load_weighting", OBJECTIVES.get("load_weighting", "uniform")
-    )
-
-
-def objective_inputs(wildcards):
-    """The crossover model, for efficiency scenarios only (deviation jobs do not read it)."""
-    if scenario_objective(wildcards.scenario) == "efficiency":
-        return ["results/fit/crossover.json"]
-    return []
-
-
-def objective_params(wildcards):
-    """Settings of the efficiency objective ({} for the paper's deviation objective)."""
-    if scenario_objective(wildcards.scenario) != "efficiency":
-        return {}
-    return {
-        "LHV_kJ_mol": config["efficiency"]["LHV_kJ_mol"],
-        "load_weighting": scenario_load_weighting(wildcards.scenario),
-        "reference_grid_points": config["optimisation"]["reference_grid_points"],
-        "max_sections": OBJECTIVES.get("max_sections", 4),
-    }
-
-
 rule strategy_front:
     input:
         coefficients=ACTIVE_COEFFICIENTS,

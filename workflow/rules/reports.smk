@@ -36,6 +36,7 @@ rule summary:
         coefficients=ACTIVE_COEFFICIENTS,
         sensitivity="results/sensitivity/paper_comparison.csv",
         response="results/analysis/response.csv",
+        efficiency_claims="results/analysis/efficiency_claims.csv",
         scenarios=expand("results/summary/{scenario}.json", scenario=SCENARIOS),
         curves=expand("results/strategy/{scenario}/curves.csv", scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",

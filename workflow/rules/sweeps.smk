@@ -1,22 +1,6 @@
 # Requirement maps (config sweeps.<name>): a grid of scenarios V_set x band (x j range),
 # solved in independent chunks over a shared candidate grid. Each chunk job gets only its
 # own scenario list as a param, so editing a sweep reruns only the chunks that changed.
-from dmfcflow.sweeps.grid import chunk_scenarios, n_chunks, sweep_settings
-
-SWEEPS = config.get("sweeps") or {}
-SWEEP_DIR = "results/sweeps/{sweep}"
-
-
-wildcard_constraints:
-    chunk=r"\d+",
-
-
-def sweep_chunks(wildcards):
-    spec = SWEEPS[wildcards.sweep]
-    n = n_chunks(wildcards.sweep, spec)
-    return expand(f"{SWEEP_DIR}/chunk_{{chunk}}.csv", sweep=wildcards.sweep, chunk=range(n))
-
-
 rule sweep_chunk:
     input:
         coefficients=ACTIVE_COEFFICIENTS,

@@ -388,6 +388,9 @@ properties:
             [j_min, j_max] with the band as a hard constraint).
         load_weighting:
           $ref: "#/definitions/load_weighting"
+          description: >-
+            Load distribution of this scenario's mean efficiency (default:
+            objectives.load_weighting).
     propertyNames:
       pattern: "^[A-Za-z][A-Za-z0-9_]*$"
 
@@ -578,6 +581,10 @@ properties:
     properties:
       load_weighting:
         $ref: "#/definitions/load_weighting"
+        default: uniform
+        description: >-
+          Default load distribution weighting the mean efficiency over current density:
+          "uniform", or {kind: weights, j_A_cm2: [...], weight: [...]} (interpolated).
       max_sections:
         type: integer
         minimum: 1

@@ -39,7 +39,15 @@ def main(snakemake):
             p.j_grid_points,
         )["efficiency"]
         result = certify_efficiency_documents(
-            scenario, voltage_fn, bounds, setup, regular, adaptive, grid, p.objective, p.tolerance_rel
+            scenario,
+            voltage_fn,
+            bounds,
+            setup,
+            regular,
+            adaptive,
+            grid,
+            p.objective,
+            p.tolerance_rel,
         )
     else:
         ref_regular = reference_regular(scenario, voltage_fn, bounds, **grid)

@@ -50,9 +50,7 @@ def main(snakemake):
     write_csv(regular, snakemake.output.regular)
     write_csv(adaptive, snakemake.output.adaptive)
     write_csv(marks, snakemake.output.marks)
-    plot_fronts(
-        regular, adaptive, marks, scenario.band_pct, snakemake.output.figure, scenario.name
-    )
+    plot_fronts(regular, adaptive, marks, scenario.band_pct, snakemake.output.figure, scenario.name)
 
 
 run(snakemake, main)

@@ -153,8 +153,10 @@ def mean_over_current(j_A_cm2, values) -> float:
 def _valid_mask(frame: pd.DataFrame) -> np.ndarray:
     if "valid" in frame.columns:
         return frame["valid"].to_numpy(dtype=bool)
-    return efficiency_valid(frame["V_V"], frame["eta"]) if "V_V" in frame else np.isfinite(
-        frame["eta"].to_numpy(dtype=float)
+    return (
+        efficiency_valid(frame["V_V"], frame["eta"])
+        if "V_V" in frame
+        else np.isfinite(frame["eta"].to_numpy(dtype=float))
     )
 
 

@@ -32,23 +32,36 @@ OBJECTIVE_COLUMNS = (
 CLAIM_COLUMNS = ("scenario", "claim", "paper", "ours", "holds", "note")
 
 
-def objective_table(name: str, spec: dict, marks: pd.DataFrame, adaptive: pd.DataFrame) -> pd.DataFrame:
+def objective_table(
+    name: str, spec: dict, marks: pd.DataFrame, adaptive: pd.DataFrame
+) -> pd.DataFrame:
     """Rows of one scenario: our strategies and the paper's cases (marks), then the
     efficiency optimum for each number of adjustments (adaptive front)."""
     band = float(spec["band_pct"])
     rows = []
     for r in marks.itertuples():
         rows.append(
-            dict(objective=r.objective, kind=r.kind, algorithm=r.algorithm, n_adjustments=r.n_adjustments,
-                 max_abs_deviation_pct=r.max_abs_deviation_pct, mean_eta_pct=r.mean_eta_pct)
+            dict(
+                objective=r.objective,
+                kind=r.kind,
+                algorithm=r.algorithm,
+                n_adjustments=r.n_adjustments,
+                max_abs_deviation_pct=r.max_abs_deviation_pct,
+                mean_eta_pct=r.mean_eta_pct,
+            )
         )
     for r in adaptive.itertuples():
         if r.status != "ok":
             continue
         rows.append(
-            dict(objective="efficiency", kind="regular" if r.n_adjustments == 0 else "adaptive",
-                 algorithm="reference (front)", n_adjustments=r.n_adjustments,
-                 max_abs_deviation_pct=r.max_abs_deviation_pct, mean_eta_pct=r.mean_eta_pct)
+            dict(
+                objective="efficiency",
+                kind="regular" if r.n_adjustments == 0 else "adaptive",
+                algorithm="reference (front)",
+                n_adjustments=r.n_adjustments,
+                max_abs_deviation_pct=r.max_abs_deviation_pct,
+                mean_eta_pct=r.mean_eta_pct,
+            )
         )
     out = pd.DataFrame(rows)
     out["within_band"] = out["max_abs_deviation_pct"] <= band + 1e-9
@@ -79,24 +92,44 @@ def scenario_claims(table: pd.DataFrame) -> list[dict]:
         ada = dev[(dev["algorithm"] == alg) & (dev["kind"] == "adaptive")]["mean_eta_pct"]
         if len(reg) and len(ada):
             r, a = float(reg.iloc[0]), float(ada.iloc[0])
-            rows.append(dict(scenario=name, claim=f"adaptive raises mean efficiency over regular (deviation objective, {alg})",
-                             paper=paper_text, ours=f"{_fmt(r)} → {_fmt(a)}", holds=bool(a > r),
-                             note="paper: second 25 cm2 stack vs its unadjusted operation; ours: this cell"))
+            rows.append(
+                dict(
+                    scenario=name,
+                    claim=f"adaptive raises mean efficiency over regular (deviation, {alg})",
+                    paper=paper_text,
+                    ours=f"{_fmt(r)} → {_fmt(a)}",
+                    holds=bool(a > r),
+                    note="paper: second 25 cm2 stack vs its unadjusted operation; ours: this cell",
+                )
+            )
     cases = table[table["kind"] == "case"]
     best_case = float(cases["mean_eta_pct"].max()) if len(cases) else np.nan
     inband = table[table["within_band"] & (table["kind"] != "case")]
     for objective in ("deviation", "efficiency"):
         sel = inband[inband["objective"] == objective]["mean_eta_pct"]
         best = float(sel.max()) if len(sel) else np.nan
-        rows.append(dict(scenario=name, claim=f"holding the band without sacrificing efficiency ({objective} objective)",
-                         paper="no sacrifice", ours=f"best in band {_fmt(best)} vs unoptimised Table 2 cases {_fmt(best_case)}",
-                         holds=bool(np.isfinite(best) and best >= best_case),
-                         note="mean efficiency (%) of strategies within the band vs the better unoptimised case"))
+        rows.append(
+            dict(
+                scenario=name,
+                claim=f"holding the band without sacrificing efficiency ({objective} objective)",
+                paper="no sacrifice",
+                ours=f"best in band {_fmt(best)} vs unoptimised cases {_fmt(best_case)}",
+                holds=bool(np.isfinite(best) and best >= best_case),
+                note="mean efficiency (%) within the band vs the better unoptimised Table 2 case",
+            )
+        )
     for k in (0, 1, 2):
         eta = _front_eta(table, k)
-        rows.append(dict(scenario=name, claim=f"best efficiency holding the band with {k} adjustment(s)",
-                         paper="", ours=_fmt(eta), holds=None,
-                         note="infeasible" if eta is None else "efficiency-objective reference (%)"))
+        rows.append(
+            dict(
+                scenario=name,
+                claim=f"best efficiency holding the band with {k} adjustment(s)",
+                paper="",
+                ours=_fmt(eta),
+                holds=None,
+                note="infeasible" if eta is None else "efficiency-objective reference (%)",
+            )
+        )
     return rows
 
 
@@ -106,14 +139,26 @@ def band_cost_claims(tables: dict[str, pd.DataFrame]) -> list[dict]:
     items = list(tables.items())
     for (a, ta), (b, tb) in ((x, y) for i, x in enumerate(items) for y in items[i + 1 :]):
         key = ("V_set_V", "j_min_A_cm2", "j_max_A_cm2")
-        if any(ta[k].iloc[0] != tb[k].iloc[0] for k in key) or ta["band_pct"].iloc[0] == tb["band_pct"].iloc[0]:
+        if (
+            any(ta[k].iloc[0] != tb[k].iloc[0] for k in key)
+            or ta["band_pct"].iloc[0] == tb["band_pct"].iloc[0]
+        ):
             continue
-        (wide, tw), (tight, tt) = sorted([(a, ta), (b, tb)], key=lambda p: -p[1]["band_pct"].iloc[0])
+        (wide, tw), (tight, tt) = sorted(
+            [(a, ta), (b, tb)], key=lambda p: -p[1]["band_pct"].iloc[0]
+        )
+        bt, bw = tt["band_pct"].iloc[0], tw["band_pct"].iloc[0]
         for k in (0, 1, 2):
             ew, et = _front_eta(tw, k), _front_eta(tt, k)
             cost = None if ew is None or et is None else ew - et
-            rows.append(dict(scenario=f"{tight} vs {wide}",
-                             claim=f"efficiency cost of ±{tt['band_pct'].iloc[0]:g} % vs ±{tw['band_pct'].iloc[0]:g} %, {k} adjustment(s)",
-                             paper="", ours=f"{_fmt(et)} vs {_fmt(ew)} (cost {_fmt(cost)} points)", holds=None,
-                             note="efficiency-objective reference"))
+            rows.append(
+                dict(
+                    scenario=f"{tight} vs {wide}",
+                    claim=f"efficiency cost of ±{bt:g} % vs ±{bw:g} %, {k} adjustment(s)",
+                    paper="",
+                    ours=f"{_fmt(et)} vs {_fmt(ew)} (cost {_fmt(cost)} points)",
+                    holds=None,
+                    note="efficiency-objective reference",
+                )
+            )
     return rows

@@ -297,8 +297,12 @@ def paper_comparison(
     response: pd.DataFrame,
     sensitivity: pd.DataFrame,
     curves: dict[str, pd.DataFrame],
+    efficiency_claims: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """Every number the paper reports that this workflow reproduces, beside ours.
+
+    ``efficiency_claims`` (``results/analysis/efficiency_claims.csv``) adds the paper's
+    efficiency claims (Sec. 4.2, Fig. 9) checked with both objectives on paper_baseline.
 
     The paper's numbers come from :mod:`dmfcflow.paper` (``yang2019.yaml``); the table's
     columns are documented in ``docs/`` and ``workflow/schemas/summary.schema.yaml``.
@@ -317,7 +321,17 @@ def paper_comparison(
     _compare_strategies(add, summary, doc)
     _compare_mechanism_efficiency(add, summary, doc)
     _compare_response_sensitivity(add, response, sensitivity, doc)
+    if efficiency_claims is not None:
+        _compare_efficiency_claims(add, efficiency_claims)
     return pd.DataFrame(rows)
+
+
+def _compare_efficiency_claims(add, claims: pd.DataFrame) -> None:
+    """The paper's efficiency claims on paper_baseline, both objectives (Sec. 4.2, Fig. 9)."""
+    base = claims[(claims["scenario"] == "paper_baseline") & claims["paper"].notna()]
+    for row in base.itertuples():
+        holds = {True: "holds", False: "does not hold"}.get(row.holds, "")
+        add(f"efficiency claim: {row.claim}", row.paper, row.ours, "%", f"{holds}; {row.note}")
 
 
 def scenario_summary_from_files(name: str, spec: dict, inputs) -> dict:
@@ -373,6 +387,7 @@ def build_summary(inputs, params, bench_truth: dict | None = None) -> tuple[dict
         pd.read_csv(inputs.response),
         pd.read_csv(inputs.sensitivity),
         curves,
+        pd.read_csv(inputs.efficiency_claims) if hasattr(inputs, "efficiency_claims") else None,
     )
     summary["paper_comparison"] = (
         comparison.astype(object).where(comparison.notna(), None).to_dict(orient="records")

@@ -155,15 +155,15 @@ def solve_efficiency(
     """
     j = scenario.j_grid(j_grid_points)
     K = 1 if kind == "regular" else int(n_sections)
-    problem = ScheduleEfficiencyProblem(
-        scenario, voltage_fn, efficiency_fn, bounds, j, weights, K
-    )
+    problem = ScheduleEfficiencyProblem(scenario, voltage_fn, efficiency_fn, bounds, j, weights, K)
     res = solve(problem, algorithm, pop_size, n_gen, seed, restarts)
     X, idx = problem.decode(res.x)
     points = [X[0, k] for k in range(K)]
     if polish and res.feasible:
         points = _polish_sections(problem, points, idx[0])
-    sections = [section_record(points[k], j, idx[0, k], idx[0, k + 1], voltage_fn) for k in range(K)]
+    sections = [
+        section_record(points[k], j, idx[0, k], idx[0, k + 1], voltage_fn) for k in range(K)
+    ]
     sections = [s for s in sections if s.j_end_A_cm2 > s.j_start_A_cm2]
     fields = dict(
         objective="efficiency",
@@ -187,8 +187,14 @@ def _polish_sections(problem: ScheduleEfficiencyProblem, points, idx):
             out.append(x)
             continue
         x1, _ = polish_efficiency(
-            problem.voltage_fn, problem.efficiency_fn, problem.decision_bounds,
-            j[a : b + 1], w[a : b + 1], sc.V_set_V, sc.band, x,
+            problem.voltage_fn,
+            problem.efficiency_fn,
+            problem.decision_bounds,
+            j[a : b + 1],
+            w[a : b + 1],
+            sc.V_set_V,
+            sc.band,
+            x,
         )
         out.append(x1)
     return out
@@ -196,7 +202,9 @@ def _polish_sections(problem: ScheduleEfficiencyProblem, points, idx):
 
 def _as_strategy(kind, scenario, algorithm, sections, voltage_fn, j, feasible, fields):
     if kind == "regular":
-        strat = regular_strategy(sections[0].point.vector(), scenario, voltage_fn, j, algorithm, **fields)
+        strat = regular_strategy(
+            sections[0].point.vector(), scenario, voltage_fn, j, algorithm, **fields
+        )
         return strat
     infeasible_at = None
     if not feasible or not sections or sections[-1].j_end_A_cm2 < j[-1]:
@@ -245,15 +253,23 @@ def reference_efficiency(
     else:
         K = n_sections or minimal_sections(scan, scenario, max_sections)
     provenance = Provenance(coefficients_sha256, None)
-    entry = scan.best_schedules(scenario.V_set_V, scenario.band, K or max_sections)[-1] if K else None
+    entry = (
+        scan.best_schedules(scenario.V_set_V, scenario.band, K or max_sections)[-1] if K else None
+    )
     grid_exact = {"n_sections": K, "mean_eta": entry and entry["mean_eta"]}
     if not entry or entry["mean_eta"] is None:
         return _infeasible_reference(kind, scenario, j, provenance, grid_exact)
     sections = []
     for c, a, b in entry["sections"]:
         x, _ = polish_efficiency(
-            voltage_fn, efficiency_fn, bounds, j[a : b + 1], np.asarray(weights)[a : b + 1],
-            scenario.V_set_V, scenario.band, scan.X[c],
+            voltage_fn,
+            efficiency_fn,
+            bounds,
+            j[a : b + 1],
+            np.asarray(weights)[a : b + 1],
+            scenario.V_set_V,
+            scenario.band,
+            scan.X[c],
         )
         sections.append(section_record(x, j, a, b, voltage_fn))
     fields = dict(
@@ -288,7 +304,9 @@ def _infeasible_reference(kind, scenario, j, provenance, grid_exact) -> Strategy
     )
 
 
-def certify_efficiency(strategies: dict[str, Strategy], reference: Strategy, tolerance_rel: float) -> dict:
+def certify_efficiency(
+    strategies: dict[str, Strategy], reference: Strategy, tolerance_rel: float
+) -> dict:
     """Gap of each GA/PSO efficiency strategy to the reference (relative, in mean eta).
 
     ``within_tolerance``: in band and mean eta at least ``(1 - tolerance_rel)`` of the
@@ -355,14 +373,19 @@ def certify_efficiency_documents(
     """
     efficiency_fn, weights = setup["efficiency_fn"], setup["weights"]
     j = scenario.j_grid(grid["j_grid_points"])
-    scan = GridScan.build(
-        voltage_fn, efficiency_fn, bounds, grid["grid_points"], j, weights
-    )
+    scan = GridScan.build(voltage_fn, efficiency_fn, bounds, grid["grid_points"], j, weights)
     refs = {
         kind: reference_efficiency(
-            kind, scenario, voltage_fn, efficiency_fn, bounds, weights=weights,
-            max_sections=settings["max_sections"], load_weighting=setup["load_weighting"],
-            scan=scan, **grid,
+            kind,
+            scenario,
+            voltage_fn,
+            efficiency_fn,
+            bounds,
+            weights=weights,
+            max_sections=settings["max_sections"],
+            load_weighting=setup["load_weighting"],
+            scan=scan,
+            **grid,
         )
         for kind in ("regular", "adaptive")
     }

@@ -54,7 +54,9 @@ def nondominated(dev, eta) -> np.ndarray:
 
 
 def _frame(method, dev_pct, eta_pct, X) -> pd.DataFrame:
-    out = pd.DataFrame({"method": method, "max_abs_deviation_pct": dev_pct, "mean_eta_pct": eta_pct})
+    out = pd.DataFrame(
+        {"method": method, "max_abs_deviation_pct": dev_pct, "mean_eta_pct": eta_pct}
+    )
     for k, name in enumerate(OPERATING_POINT):
         out[name] = X[:, k]
     return out.sort_values("max_abs_deviation_pct", kind="stable").reset_index(drop=True)
@@ -88,7 +90,9 @@ class RegularFrontProblem(Problem):
         bad = np.sum(~(np.isfinite(dev) & np.isfinite(eta)), axis=1).astype(float)
         with np.errstate(invalid="ignore"):
             worst = np.where(bad > 0, 1e6, np.max(np.where(np.isfinite(dev), dev, 0.0), axis=1))
-        mean = np.where(bad > 0, -1e6, 100.0 * mean_efficiency(np.nan_to_num(eta), self.j_grid, self.weights))
+        mean = np.where(
+            bad > 0, -1e6, 100.0 * mean_efficiency(np.nan_to_num(eta), self.j_grid, self.weights)
+        )
         return X, worst, mean, bad
 
     def _evaluate(self, X, out, *args, **kwargs):
@@ -111,13 +115,24 @@ def changed_variables(points, tol_rel: float = 1e-6, span=None) -> str:
     out = []
     for a, b in zip(points[:-1], points[1:], strict=True):
         scale = span if span is not None else np.maximum(np.abs(a), 1.0)
-        names = [n for n, d, s in zip(OPERATING_POINT, np.abs(b - a), scale, strict=True) if d > tol_rel * s]
+        names = [
+            n
+            for n, d, s in zip(OPERATING_POINT, np.abs(b - a), scale, strict=True)
+            if d > tol_rel * s
+        ]
         out.append("+".join(names) or "none")
     return ";".join(out)
 
 
 def adaptive_front(
-    scan: GridScan, scenario, voltage_fn, efficiency_fn, bounds, *, max_adjustments: int, grid_points: int
+    scan: GridScan,
+    scenario,
+    voltage_fn,
+    efficiency_fn,
+    bounds,
+    *,
+    max_adjustments: int,
+    grid_points: int,
 ) -> pd.DataFrame:
     """Best mean eta holding the band for 0..max_adjustments adjustments (grid + polish)."""
     entries = scan.best_schedules(scenario.V_set_V, scenario.band, int(max_adjustments) + 1)
@@ -128,9 +143,16 @@ def adaptive_front(
         row = {"n_adjustments": K - 1, "status": "infeasible"}
         if entry["mean_eta"] is not None:
             ref = reference_efficiency(
-                "regular" if K == 1 else "adaptive", scenario, voltage_fn, efficiency_fn, bounds,
-                weights=scan.weights, j_grid_points=j.size, grid_points=grid_points,
-                n_sections=K, scan=scan,
+                "regular" if K == 1 else "adaptive",
+                scenario,
+                voltage_fn,
+                efficiency_fn,
+                bounds,
+                weights=scan.weights,
+                j_grid_points=j.size,
+                grid_points=grid_points,
+                n_sections=K,
+                scan=scan,
             )
             points = [s.point.vector() for s in ref.sections]
             eta = ref.search["efficiency"]["mean_eta"]
@@ -146,7 +168,9 @@ def adaptive_front(
     return pd.DataFrame(rows).reindex(columns=list(ADAPTIVE_COLUMNS))
 
 
-def strategy_marks(strategies, cases, scenario, voltage_fn, efficiency_fn, j, weights) -> pd.DataFrame:
+def strategy_marks(
+    strategies, cases, scenario, voltage_fn, efficiency_fn, j, weights
+) -> pd.DataFrame:
     """Points to mark on the fronts: our strategies and the paper's operating points.
 
     ``strategies``: Strategy objects; ``cases``: label -> OperatingPoint (the paper's).
@@ -156,11 +180,25 @@ def strategy_marks(strategies, cases, scenario, voltage_fn, efficiency_fn, j, we
 
     rows = []
     items = [
-        (f"{s.kind} {s.algorithm} ({s.objective})", "ours", s.sections, s.kind, s.algorithm, s.objective)
+        (
+            f"{s.kind} {s.algorithm} ({s.objective})",
+            "ours",
+            s.sections,
+            s.kind,
+            s.algorithm,
+            s.objective,
+        )
         for s in strategies
     ]
     items += [
-        (name, "paper", (Section(scenario.j_min_A_cm2, scenario.j_max_A_cm2, op),), "case", "none", "none")
+        (
+            name,
+            "paper",
+            (Section(scenario.j_min_A_cm2, scenario.j_max_A_cm2, op),),
+            "case",
+            "none",
+            "none",
+        )
         for name, op in cases.items()
     ]
     for label, source, sections, kind, algorithm, objective in items:
@@ -184,7 +222,9 @@ def strategy_marks(strategies, cases, scenario, voltage_fn, efficiency_fn, j, we
     return pd.DataFrame(rows)
 
 
-def plot_fronts(regular: pd.DataFrame, adaptive: pd.DataFrame, marks: pd.DataFrame, band_pct, path, title=""):
+def plot_fronts(
+    regular: pd.DataFrame, adaptive: pd.DataFrame, marks: pd.DataFrame, band_pct, path, title=""
+):
     """Left: the regular front with marked strategies; right: efficiency per adjustments."""
     from dmfcflow.report.plotting import plt, savefig
 
@@ -202,16 +242,31 @@ def plot_fronts(regular: pd.DataFrame, adaptive: pd.DataFrame, marks: pd.DataFra
     ax.axvline(band_pct, color="0.5", ls=":", lw=1, label=f"band ±{band_pct:g} %")
     valid = marks[np.isfinite(marks["mean_eta_pct"])] if len(marks) else marks
     for i, row in enumerate(valid.itertuples()):
-        ax.plot(row.max_abs_deviation_pct, row.mean_eta_pct, "s" if row.source == "paper" else "^",
-                color=f"C{(i + 2) % 10}", ms=6, label=row.label)
+        ax.plot(
+            row.max_abs_deviation_pct,
+            row.mean_eta_pct,
+            "s" if row.source == "paper" else "^",
+            color=f"C{(i + 2) % 10}",
+            ms=6,
+            label=row.label,
+        )
     ax.set(xlabel="largest |deviation| (%)", ylabel="mean η (%)", title=title or "trade-off")
     ax.legend(fontsize=6)
     ok = adaptive[adaptive["status"] == "ok"]
     bx.bar(ok["n_adjustments"], ok["mean_eta_pct"], color="C1")
     for row in ok.itertuples():
-        bx.annotate(f"{row.mean_eta_pct:.2f}", (row.n_adjustments, row.mean_eta_pct), ha="center",
-                    va="bottom", fontsize=7)
-    bx.set(xlabel="adjustments", ylabel="best mean η in band (%)",
-           title=f"best efficiency holding ±{band_pct:g} %", xticks=list(adaptive["n_adjustments"]))
+        bx.annotate(
+            f"{row.mean_eta_pct:.2f}",
+            (row.n_adjustments, row.mean_eta_pct),
+            ha="center",
+            va="bottom",
+            fontsize=7,
+        )
+    bx.set(
+        xlabel="adjustments",
+        ylabel="best mean η in band (%)",
+        title=f"best efficiency holding ±{band_pct:g} %",
+        xticks=list(adaptive["n_adjustments"]),
+    )
     fig.tight_layout()
     savefig(fig, path)

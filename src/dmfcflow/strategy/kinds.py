@@ -41,7 +41,9 @@ def solve_strategy(
             raise StrategyError(f"strategy kind must be one of {', '.join(KINDS)}, got {kind!r}")
         fn = efficiency["efficiency_fn"]
         extra = {k: v for k, v in efficiency.items() if k != "efficiency_fn"}
-        return solve_efficiency(kind, scenario, voltage_fn, fn, bounds, algorithm, **extra, **settings)
+        return solve_efficiency(
+            kind, scenario, voltage_fn, fn, bounds, algorithm, **extra, **settings
+        )
     check_objective(objective)
     if kind == "regular":
         return solve_regular(scenario, voltage_fn, bounds, algorithm, **settings)

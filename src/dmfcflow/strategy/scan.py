@@ -95,7 +95,7 @@ class GridScan:
             return self.valid & (dev <= band)
 
     def section_table(self, inband: np.ndarray):
-        """``S[a, b]``: best weighted eta integral over [j_a, j_b] in band; ``arg`` its candidate."""
+        """``S[a, b]``: best weighted eta integral on [j_a, j_b] in band; ``arg`` its candidate."""
         N, m = inband.shape
         # only candidates in band on at least one grid interval can hold a section
         useful = np.flatnonzero((inband[:, :-1] & inband[:, 1:]).any(axis=1))
@@ -144,7 +144,11 @@ class GridScan:
                 sections.append((int(arg[a, b]), a, b))
                 b = a
             out.append(
-                {"n_sections": K, "mean_eta": float(best[m - 1] / self.Z), "sections": sections[::-1]}
+                {
+                    "n_sections": K,
+                    "mean_eta": float(best[m - 1] / self.Z),
+                    "sections": sections[::-1],
+                }
             )
         return out
 

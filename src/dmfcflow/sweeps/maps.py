@@ -49,7 +49,9 @@ def plot_maps(table: pd.DataFrame, path, title: str = "") -> None:
     for r, ((j0, j1), group) in enumerate(ranges):
         for c, (column, name, cmap) in enumerate(PANELS):
             ax = axes[r, c]
-            grid = group.pivot_table(index="V_set_V", columns="band_pct", values=column, dropna=False)
+            grid = group.pivot_table(
+                index="V_set_V", columns="band_pct", values=column, dropna=False
+            )
             data = np.ma.masked_invalid(grid.to_numpy(dtype=float))
             ax.set_facecolor("0.8")
             mesh = ax.pcolormesh(

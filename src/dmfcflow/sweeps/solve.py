@@ -117,7 +117,9 @@ def _certify(voltage_fn, efficiency_fn, scan, entry, V_set, band, factor) -> boo
         V = np.asarray(voltage_fn(x, jj), dtype=float)[0]
         eta = np.asarray(efficiency_fn(x, jj), dtype=float)[0]
         dev = np.abs(relative_deviation(V, V_set))
-        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(dev)) and np.all(dev <= band + 1e-12)):
+        if not (
+            np.all(np.isfinite(eta)) and np.all(np.isfinite(dev)) and np.all(dev <= band + 1e-12)
+        ):
             return False
     return True
 
@@ -130,7 +132,14 @@ def _scenario_rows(group, scan, voltage_fn, efficiency_fn, bounds, settings) -> 
     grid_dev = regdev[np.arange(len(group)), best_c]
     step0 = (bounds.xu - bounds.xl) / (settings["grid_points"] - 1)
     _, pol_dev = polish_regular(
-        voltage_fn, bounds, scan.j, V_set, scan.X[best_c], grid_dev, step0, settings["polish_rounds"]
+        voltage_fn,
+        bounds,
+        scan.j,
+        V_set,
+        scan.X[best_c],
+        grid_dev,
+        step0,
+        settings["polish_rounds"],
     )
     lo = (V_set * (1.0 - band))[:, None, None]
     hi = (V_set * (1.0 + band))[:, None, None]
@@ -178,8 +187,12 @@ def _scenario_rows(group, scan, voltage_fn, efficiency_fn, bounds, settings) -> 
                 "best_eta_pct": 100.0 * best["mean_eta"] if best else None,
                 "best_eta_n_adjustments": best["n_sections"] - 1 if best else None,
                 "eta_min_adjustments_pct": 100.0 * eta_first if eta_first is not None else None,
-                "switch_j_A_cm2": ";".join(f"{scan.j[a]:.6g}" for _, a, _ in (first["sections"][1:] if first else [])),
-                "changed_variables": changed_variables(points, span=bounds.xu - bounds.xl) if len(points) > 1 else "",
+                "switch_j_A_cm2": ";".join(
+                    f"{scan.j[a]:.6g}" for _, a, _ in (first["sections"][1:] if first else [])
+                ),
+                "changed_variables": changed_variables(points, span=bounds.xu - bounds.xl)
+                if len(points) > 1
+                else "",
                 "certified": certified,
             }
         )
@@ -208,7 +221,9 @@ def solve_chunk(
         rows.extend(_scenario_rows(group, scan, voltage_fn, efficiency_fn, bounds, settings))
     order = {s["id"]: k for k, s in enumerate(scenarios)}
     out = pd.DataFrame(rows).reindex(columns=list(MAP_COLUMNS))
-    return out.sort_values("scenario", key=lambda c: c.map(order), kind="stable").reset_index(drop=True)
+    return out.sort_values("scenario", key=lambda c: c.map(order), kind="stable").reset_index(
+        drop=True
+    )
 
 
 __all__ = ["MAP_COLUMNS", "OPERATING_POINT", "greedy_counts", "solve_chunk"]
