@@ -35,6 +35,7 @@ validate(config, schema="workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/common_objectives.smk"
 
 
 wildcard_constraints:
@@ -102,6 +103,7 @@ def workdir(tmp_path_factory):
     (d / "workflow" / "report").mkdir()
     shutil.copy(ROOT / "workflow/rules/common.smk", d / "workflow/rules")
     shutil.copy(ROOT / "workflow/rules/strategy.smk", d / "workflow/rules")
+    shutil.copy(ROOT / "workflow/rules/common_objectives.smk", d / "workflow/rules")
     for f in (ROOT / "workflow/scripts").glob("strategy_*.py"):
         shutil.copy(f, d / "workflow/scripts")
     for f in (ROOT / "workflow/report").glob("strategy_*.rst"):
