@@ -12,6 +12,9 @@ bounds:
   C_M_mol_L: [0.25, 2.0]
   F_M_ccm: [3.5, 5.5]
   F_A_sccm: [81.2, 140.8]
+# Bounds beyond the factor ranges of the training runs are an error (the model would
+# extrapolate); true accepts them and records each one in results/validated/raw_data.json.
+allow_extrapolation: false
 
 model:
   # Which coefficient set drives every stage downstream of the fit:
@@ -53,6 +56,9 @@ fit:
   cv_n_starts: 2
   # Function evaluations allowed per start of the nonlinear least squares.
   max_nfev: 400
+  # Runs with more points than this are binned onto a current grid before the fit (bin
+  # means), so densely logged campaigns (1 Hz) fit as fast as the shipped one.
+  max_points_per_run: 200
   # Run purposes the model is trained on, and those it is validated against.
   train_purposes: [design, degradation]
   validation_purposes: [validation]

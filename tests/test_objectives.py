@@ -189,7 +189,7 @@ def test_map_minimal_adjustments_equal_a_brute_force_count():
     assert len(set(counts)) >= 3  # the grid exercises several answers
 
 
-def test_invalid_efficiency_never_reaches_a_figure_or_a_mean(monkeypatch):
+def test_invalid_efficiency_never_reaches_a_figure_or_a_mean():
     j = np.linspace(0.02, 0.06, 9)
     V = np.array([0.4, 0.3, 0.2, 0.1, 0.0, -0.1, -0.2, -0.3, -0.45])
     curves = pd.DataFrame(
@@ -209,12 +209,8 @@ def test_invalid_efficiency_never_reaches_a_figure_or_a_mean(monkeypatch):
     assert row["min_eta"] > 0
     ok = table[table["valid"]]
     assert row["mean_eta"] == pytest.approx(np.trapezoid(ok["eta"], ok["j_A_cm2"]) / 0.015)
-    captured = {}
-    import dmfcflow.report.plotting as plotting
-
-    monkeypatch.setattr(plotting, "savefig", lambda fig, path: captured.setdefault("fig", fig))
-    plot_efficiency(table, [row], "unused.png")
-    line = captured["fig"].axes[0].lines[0].get_ydata()
+    fig = plot_efficiency(table, [row])
+    line = fig.axes[0].lines[0].get_ydata()
     assert np.all(np.isnan(line[4:])) and np.all(line[:4] > 0)
     # schedules and scans: a single invalid point voids the mean, never averaged
     section = Section(0.02, 0.06, OperatingPoint(323.0, 0.5, 4.0, 100.0))

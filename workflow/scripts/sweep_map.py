@@ -2,6 +2,7 @@
 
 import pandas as pd
 
+from dmfcflow.report.plotting import savefig
 from dmfcflow.sweeps.maps import combine_chunks, map_summary, plot_maps
 from dmfcflow.workflow_support import run, write_csv, write_json
 
@@ -10,7 +11,8 @@ def main(snakemake):
     table = combine_chunks(pd.read_csv(path) for path in snakemake.input.chunks)
     write_csv(table, snakemake.output.table)
     write_json({"sweep": snakemake.wildcards.sweep, **map_summary(table)}, snakemake.output.summary)
-    plot_maps(table, snakemake.output.figure, title=f"requirement map {snakemake.wildcards.sweep}")
+    figure = plot_maps(table, title=f"requirement map {snakemake.wildcards.sweep}")
+    savefig(figure, snakemake.output.figure)
 
 
 run(snakemake, main)

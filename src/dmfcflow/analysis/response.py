@@ -34,10 +34,11 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import label
 
 
-class StepResponseError(ValueError):
+class StepResponseError(DmfcflowError):
     """Step data the response analysis cannot use; the message names file/step/column."""
 
 
@@ -276,9 +277,9 @@ def relative_traces(steps: pd.DataFrame, step_response: pd.DataFrame) -> pd.Data
     return out.sort_values(["step_id", "t_s"], kind="stable").reset_index(drop=True)
 
 
-def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
-    """Voltage against time from each step with levels and t63/t90 (paper Fig. 10)."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_response(table: pd.DataFrame, traces: pd.DataFrame):
+    """Figure: voltage against time from each step with levels and t63/t90 (paper Fig. 10)."""
+    from dmfcflow.report.plotting import plt
 
     n = max(len(table), 1)
     ncols = min(n, 3)
@@ -312,4 +313,4 @@ def plot_response(table: pd.DataFrame, traces: pd.DataFrame, path) -> None:
         ax.set(xlabel=r"$t - t_{step}$ (s)", ylabel=label("V_V"))
         ax.legend(fontsize=6, loc="best")
     fig.tight_layout()
-    savefig(fig, path)
+    return fig

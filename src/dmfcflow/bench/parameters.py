@@ -16,6 +16,8 @@ from pathlib import Path
 
 import yaml
 
+from dmfcflow.data.readers import load_yaml
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.parameters import read_parameter_document
 from dmfcflow.model.quantities import unit
 
@@ -23,7 +25,7 @@ from dmfcflow.model.quantities import unit
 T_REF_K = 323.15
 
 
-class BenchParameterError(ValueError):
+class BenchParameterError(DmfcflowError):
     """A bench parameter file that cannot be used (the message names file and key)."""
 
 
@@ -143,11 +145,12 @@ def load_bench_parameters(path: str | Path | None = None) -> BenchParameters:
     """The calibrated bench parameter set shipped in the package, or one from ``path``."""
     if path is None:
         text = (resources.files("dmfcflow") / "bench" / "calibrated.yaml").read_text()
-        return parameters_from_document(yaml.safe_load(text), "dmfcflow/bench/calibrated.yaml")
+        source = "dmfcflow/bench/calibrated.yaml"
+        return parameters_from_document(load_yaml(source, text), source)
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"bench parameter file {path} does not exist")
-    return parameters_from_document(yaml.safe_load(path.read_text()), str(path))
+    return parameters_from_document(load_yaml(path), str(path))
 
 
 _SCOTT = (

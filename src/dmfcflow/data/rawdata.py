@@ -1,10 +1,13 @@
-"""Raw test-run data: loading and validation of the ``data/raw/`` contract (SPEC §3).
+"""Raw test-run data: loading and validation of the ``data/raw/`` contract (docs/data_contract.md).
 
 ``load_raw(raw_dir)`` reads the six files of a raw-data folder, checks every cell and
 the relations between the files, and returns a :class:`RawData`. Anything wrong raises
 :class:`RawDataError`, whose message lists *every* problem found (up to
 ``MAX_PROBLEMS_PER_FILE`` per file), each naming the file, the line as an editor shows
-it (the header is line 1), the column and what was expected.
+it (the header is line 1), the column and what was expected; a problem found on many
+rows is one entry with a count and the first lines. Data that pass but look implausible
+(:mod:`dmfcflow.data.plausibility`) are kept with a warning in ``RawData.warnings``,
+which :func:`summarize` lists.
 
 Files and columns (all required unless marked optional):
 
@@ -28,9 +31,6 @@ The physical limits every numeric column must respect are in :data:`PHYSICAL_LIM
 
 from __future__ import annotations
 
-import csv
-import hashlib
-import io
 import math
 import re
 from dataclasses import dataclass, field
@@ -40,6 +40,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from dmfcflow.data.plausibility import check_curves
+from dmfcflow.data.readers import ReadError, csv_records, load_yaml, yaml_error_line
+from dmfcflow.data.timeline import check_duplicates, check_times, run_spans
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT as FACTORS
 from dmfcflow.model.quantities import Limit, physical_limits
 
@@ -47,11 +51,13 @@ PURPOSES: tuple[str, ...] = ("design", "degradation", "validation", "reference")
 MIN_POINTS_PER_RUN = 3
 MIN_SAMPLES_PER_STEP = 3
 MAX_PROBLEMS_PER_FILE = 25
+# Line numbers shown for a problem found on many rows.
+SHOWN_LINES = 5
 # Relative tolerance when comparing commanded step_response values with steps.csv.
 COMMAND_RTOL = 1e-3
 
 
-class RawDataError(ValueError):
+class RawDataError(DmfcflowError):
     """Invalid raw data. ``problems`` lists each :class:`Problem`; the message shows them."""
 
     def __init__(self, problems: list[Problem], raw_dir: str | Path = "", omitted=None):
@@ -72,12 +78,18 @@ class RawDataError(ValueError):
 
 @dataclass(frozen=True)
 class Problem:
-    """One problem: ``file`` (name in raw_dir), editor ``line`` (or None), ``column``."""
+    """One problem: ``file`` (name in raw_dir), editor ``line`` (or None), ``column``.
+
+    A problem found on many rows is reported once: ``line`` and ``message`` are the
+    first row's, ``count`` the number of rows, ``lines`` the first few of them.
+    """
 
     file: str
     message: str
     line: int | None = None
     column: str | None = None
+    count: int = 1
+    lines: tuple[int, ...] = ()
 
     def __str__(self) -> str:
         where = self.file
@@ -162,6 +174,8 @@ class RawData:
     step_response: pd.DataFrame
     cell: dict
     raw_dir: Path = field(default_factory=Path)
+    # Accepted but implausible features (listed in the validation marker's warnings).
+    warnings: list[str] = field(default_factory=list)
 
     def points_per_run(self) -> dict[str, int]:
         counts = self.polarization.groupby("run_id", sort=True).size()
@@ -176,28 +190,61 @@ def _base_column(column: str) -> str:
 
 
 class _Collector:
-    """Problems per file, keeping at most ``cap`` of each file."""
+    """Problems per file, one per (file, column, kind), at most ``cap`` per file.
+
+    ``add(..., kind=K)`` merges every problem of the same file, column and kind ``K``
+    (a value-free description) into one :class:`Problem` with a row count and the
+    first :data:`SHOWN_LINES` lines, so a wrong unit in a column is one line, not one
+    per cell. Without ``kind`` each call is its own problem.
+    """
 
     def __init__(self, cap: int = MAX_PROBLEMS_PER_FILE):
         self.cap = cap
-        self.problems: list[Problem] = []
-        self.count: dict[str, int] = {}
+        self._groups: dict[tuple, list] = {}
 
-    def add(self, file: str, message: str, line=None, column=None) -> None:
-        self.count[file] = self.count.get(file, 0) + 1
-        if self.count[file] <= self.cap:
-            line = None if line is None else int(line)
-            self.problems.append(Problem(file, message, line, column))
+    def add(self, file: str, message: str, line=None, column=None, kind=None) -> None:
+        line = None if line is None else int(line)
+        key = (file, column, kind) if kind is not None else (len(self._groups), None, None)
+        group = self._groups.get(key)
+        if group is None:
+            self._groups[key] = [file, message, line, column, 1, [] if line is None else [line]]
+            return
+        group[4] += 1
+        if line is not None and len(group[5]) < SHOWN_LINES:
+            group[5].append(line)
 
     def has(self, file: str) -> bool:
-        return self.count.get(file, 0) > 0
+        return any(g[0] == file for g in self._groups.values())
 
-    def omitted(self) -> dict[str, int]:
-        return {f: n - self.cap for f, n in self.count.items() if n > self.cap}
+    def _merged(self) -> list[Problem]:
+        merged = []
+        for file, message, line, column, count, lines in self._groups.values():
+            if count > 1:
+                shown = ", ".join(str(x) for x in lines) + (", ..." if count > len(lines) else "")
+                message += f" (and {count - 1} more row(s) like it; lines {shown})"
+            merged.append(Problem(file, message, line, column, count, tuple(lines)))
+        return merged
+
+    def finish(self, order: dict[str, int]) -> tuple[list[Problem], dict[str, int]]:
+        """The problems sorted by file and line, capped per file, and the omitted counts."""
+        problems = sorted(
+            self._merged(),
+            key=lambda p: (order.get(p.file, -1), p.line is not None, p.line or 0),
+        )
+        kept, seen = [], {}
+        for p in problems:
+            seen[p.file] = seen.get(p.file, 0) + 1
+            if seen[p.file] <= self.cap:
+                kept.append(p)
+        return kept, {f: n - self.cap for f, n in seen.items() if n > self.cap}
 
 
 _NAN_WORDS = {"nan", "-nan", "+nan", "na", "n/a", "null", "none", "#n/a", "nat"}
 _DECIMAL_COMMA = re.compile(r"^[-+]?\d+,\d+$")
+EUROPEAN = (
+    "looks like a European spreadsheet export (';' between fields, decimal commas): "
+    "use ',' as delimiter and '.' as decimal separator"
+)
 
 
 def _read_table(path: Path, spec: TableSpec, out: _Collector):
@@ -217,24 +264,60 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
     if not text.strip():
         out.add(fname, f"the file is empty; expected a header line with columns {expected}")
         return None
-    reader = csv.reader(io.StringIO(text))
-    header = None
-    for row in reader:
-        if any(cell.strip() for cell in row):
-            header = [cell.strip() for cell in row]
-            header_line = reader.line_num
-            break
-    if header is None:
+    try:
+        records = list(csv_records(text, fname))
+    except ReadError as err:
+        out.add(fname, err.message, err.line)
+        return None
+    k = next((k for k, (_, row) in enumerate(records) if any(c.strip() for c in row)), None)
+    if k is None:
         out.add(fname, f"has no header line; expected a header with columns {expected}")
         return None
+    header_line, header = records[k][0], [cell.strip() for cell in records[k][1]]
+    if _european(header, spec):
+        out.add(fname, EUROPEAN, header_line)
+        return None
+    if not _check_header(header, header_line, spec, expected, out):
+        return None
+    rows, lines = [], []
+    for line, row in records[k + 1 :]:
+        if not any(cell.strip() for cell in row):
+            continue
+        if len(row) != len(header):
+            hint = f"; if it uses decimal commas: {EUROPEAN}" if len(row) > len(header) else ""
+            out.add(
+                fname,
+                f"has {len(row)} fields, expected {len(header)} (one per header column){hint}",
+                line,
+                kind="fields",
+            )
+            continue
+        rows.append([cell.strip() for cell in row])
+        lines.append(line)
+    if not rows and not out.has(fname):
+        out.add(fname, f"has a header but no data rows; expected rows with columns {expected}")
+        return None
+    frame = pd.DataFrame(rows, columns=header, dtype=object)
+    return frame, np.asarray(lines, dtype=int)
+
+
+def _european(header: list[str], spec: TableSpec) -> bool:
+    """Whether the header is ``;``-separated (a spreadsheet export with decimal commas)."""
+    cells = [c.strip() for h in header for c in h.split(";")]
+    return any(";" in h for h in header) and set(spec.required) <= set(cells)
+
+
+def _check_header(header, header_line, spec: TableSpec, expected: str, out) -> bool:
+    """Report duplicated, missing and unexpected header columns; True if none."""
+    fname = spec.filename
     seen: dict[str, int] = {}
     for col in header:
         seen[col] = seen.get(col, 0) + 1
-    bad = False
+    good = True
     for col, n in seen.items():
         if n > 1:
             out.add(fname, f"column appears {n} times in the header", header_line, col or "''")
-            bad = True
+            good = False
     missing = [c for c in spec.required if c not in seen]
     extra = [c for c in header if c not in spec.required and c not in spec.optional]
     if missing:
@@ -243,7 +326,7 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
             f"missing column(s) {', '.join(missing)}; expected columns {expected}",
             header_line,
         )
-        bad = True
+        good = False
     for col in extra:
         out.add(
             fname,
@@ -251,27 +334,8 @@ def _read_table(path: Path, spec: TableSpec, out: _Collector):
             header_line,
             col or "''",
         )
-        bad = True
-    if bad:
-        return None
-    rows, lines = [], []
-    for row in reader:
-        if not any(cell.strip() for cell in row):
-            continue
-        if len(row) != len(header):
-            out.add(
-                fname,
-                f"has {len(row)} fields, expected {len(header)} (one per header column)",
-                reader.line_num,
-            )
-            continue
-        rows.append([cell.strip() for cell in row])
-        lines.append(reader.line_num)
-    if not rows and not out.has(fname):
-        out.add(fname, f"has a header but no data rows; expected rows with columns {expected}")
-        return None
-    frame = pd.DataFrame(rows, columns=header, dtype=object)
-    return frame, np.asarray(lines, dtype=int)
+        good = False
+    return good
 
 
 def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Collector):
@@ -285,7 +349,13 @@ def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Coll
         if col in spec.text:
             empty = (raw == "").to_numpy()
             for i in np.flatnonzero(empty):
-                out.add(fname, "missing value (empty cell); expected an identifier", lines[i], col)
+                out.add(
+                    fname,
+                    "missing value (empty cell); expected an identifier",
+                    lines[i],
+                    col,
+                    kind="empty",
+                )
             ok &= ~empty
             typed[col] = raw.to_numpy(dtype=object)
             continue
@@ -295,37 +365,45 @@ def _convert(frame: pd.DataFrame, lines: np.ndarray, spec: TableSpec, out: _Coll
         for i in np.flatnonzero(~np.isfinite(values)):
             cell = raw.iloc[i]
             if cell == "":
-                msg = f"missing value (empty cell); expected a number{unit}"
+                kind, msg = "empty", f"missing value (empty cell); expected a number{unit}"
             elif cell.lower() in _NAN_WORDS:
+                kind = "nan"
                 msg = f"NaN/missing marker {cell!r} is not allowed; expected a number{unit}"
             elif np.isinf(values[i]):
-                msg = f"infinite value {cell!r}; expected a finite number{unit}"
+                kind, msg = "inf", f"infinite value {cell!r}; expected a finite number{unit}"
             elif _DECIMAL_COMMA.match(cell):
+                kind = "comma"
                 msg = (
                     f"non-numeric value {cell!r} (decimal comma?); expected a number{unit} "
-                    "with a decimal point"
+                    f"with a decimal point; the file {EUROPEAN}"
                 )
             else:
-                msg = f"non-numeric value {cell!r}; expected a number{unit}"
-            out.add(fname, msg, lines[i], col)
+                kind, msg = "text", f"non-numeric value {cell!r}; expected a number{unit}"
+            out.add(fname, msg, lines[i], col, kind=kind)
             ok[i] = False
         finite = np.isfinite(values)
         if col in spec.integer:
             frac = finite & (np.abs(values - np.round(values)) > 1e-9)
             for i in np.flatnonzero(frac):
                 out.add(
-                    fname, f"{raw.iloc[i]!r} is not an integer; expected an integer", lines[i], col
+                    fname,
+                    f"{raw.iloc[i]!r} is not an integer; expected an integer",
+                    lines[i],
+                    col,
+                    kind="integer",
                 )
             ok &= ~frac
         if limit is not None:
             inside = limit.contains(values)
             for i in np.flatnonzero(finite & ~inside):
+                hint = _hint(col, values[i])
                 out.add(
                     fname,
                     f"value {raw.iloc[i]} is outside the physical range; expected "
-                    f"{col} in {limit.describe()}" + _hint(col, values[i]),
+                    f"{col} in {limit.describe()}" + hint,
                     lines[i],
                     col,
+                    kind="range" + hint,
                 )
             ok &= inside | ~finite
         typed[col] = values
@@ -398,28 +476,28 @@ def _check_runs(runs, lines, out: _Collector) -> None:
 
 def _check_polarization(pol, pol_lines, runs, run_lines, pol_ok, out: _Collector) -> None:
     fname = TABLES["polarization"].filename
-    known = {} if runs is None else dict(zip(runs["run_id"], zip(runs["start_h"], run_lines)))
-    if runs is not None:
-        for run_id, t_h, line, ok in zip(pol["run_id"], pol["t_h"], pol_lines, pol_ok, strict=True):
-            if run_id == "":
-                continue
-            if run_id not in known:
-                out.add(
-                    fname, f"point of unknown run {run_id!r}; it is not in runs.csv", line, "run_id"
-                )
-            elif ok and np.isfinite(known[run_id][0]) and t_h < known[run_id][0] - 1e-9:
-                out.add(
-                    fname,
-                    f"t_h {t_h:g} is before the start of run {run_id!r} (start_h "
-                    f"{known[run_id][0]:g} on runs.csv line {known[run_id][1]}); expected "
-                    "t_h >= start_h",
-                    line,
-                    "t_h",
-                )
-    counts = pol.groupby("run_id", sort=False).size()
-    where = pd.Series(pol_lines).groupby(pol["run_id"].to_numpy(), sort=False).agg(list)
     if runs is None:
         return
+    known = dict(zip(runs["run_id"], run_lines))
+    usable = pol_ok.copy()
+    for k, (run_id, line) in enumerate(zip(pol["run_id"], pol_lines, strict=True)):
+        if run_id != "" and run_id not in known:
+            out.add(
+                fname,
+                f"point of unknown run {run_id!r}; it is not in runs.csv",
+                line,
+                "run_id",
+                kind=f"unknown run {run_id}",
+            )
+            usable[k] = False
+    check_duplicates(pol, pol_lines, usable, out.add)
+    if np.isfinite(runs["start_h"].to_numpy(dtype=float)).all() and len(set(runs["seq"])) == len(
+        runs
+    ):
+        spans = run_spans(runs, pol.loc[usable])
+        check_times(pol, pol_lines, usable, spans, known, out.add)
+    counts = pol.groupby("run_id", sort=False).size()
+    where = pd.Series(pol_lines).groupby(pol["run_id"].to_numpy(), sort=False).agg(list)
     for run_id, run_line in zip(runs["run_id"], run_lines, strict=True):
         n = int(counts.get(run_id, 0))
         if n < MIN_POINTS_PER_RUN:
@@ -502,15 +580,13 @@ def _read_cell(path: Path, out: _Collector) -> dict | None:
         )
         return None
     try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8-sig"))
+        doc = load_yaml(path)
     except UnicodeDecodeError as err:
         out.add(CELL_FILE, f"not UTF-8 text ({err.reason}); expected a YAML file")
         return None
     except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
         reason = getattr(err, "problem", None) or str(err)
-        out.add(CELL_FILE, f"not valid YAML ({reason})", line)
+        out.add(CELL_FILE, f"not valid YAML ({reason})", yaml_error_line(err))
         return None
     if doc is None:
         out.add(CELL_FILE, "the file is empty; expected a YAML mapping with active_area_cm2")
@@ -586,12 +662,13 @@ def load_raw(raw_dir: str | Path) -> RawData:
             None if resp is None else resp[2],
             out,
         )
-    if out.problems:
-        order = {name: i for i, name in enumerate(RAW_FILES)}
-        problems = sorted(
-            out.problems, key=lambda p: (order.get(p.file, -1), p.line is not None, p.line or 0)
-        )
-        raise RawDataError(problems, raw_dir, out.omitted())
+    warnings: list[str] = []
+    if pol is not None and not out.has(TABLES["polarization"].filename):
+        good_cell = cell if cell is not None and not out.has(CELL_FILE) else {}
+        warnings = check_curves(pol[0], pol[1], good_cell, out.add)
+    problems, omitted = out.finish({name: i for i, name in enumerate(RAW_FILES)})
+    if problems:
+        raise RawDataError(problems, raw_dir, omitted)
     return RawData(
         runs=parsed["runs"][0],
         polarization=parsed["polarization"][0],
@@ -600,145 +677,25 @@ def load_raw(raw_dir: str | Path) -> RawData:
         step_response=parsed["step_response"][0],
         cell=dict(cell),
         raw_dir=raw_dir,
+        warnings=warnings,
     )
 
 
-def file_sha256(path: str | Path) -> str:
-    """SHA-256 hex digest of a file's bytes."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            digest.update(chunk)
-    return digest.hexdigest()
+def read_table(path: str | Path, table: str) -> pd.DataFrame | dict:
+    """One raw file, typed as :func:`load_raw` returns it: ``table`` is a key of
+    :data:`TABLES` (a frame) or ``"cell"`` (the cell.yaml mapping).
 
-
-def _plain(value):
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if value is None or isinstance(value, (bool, int, float, str)):
-        return value
-    return str(value)
-
-
-def _stepped(steps: pd.DataFrame) -> dict[str, list[str]]:
-    result = {}
-    for _, row in steps.iterrows():
-        changed = [
-            f
-            for f in FACTORS
-            if abs(row[f"{f}_after"] - row[f"{f}_before"])
-            > COMMAND_RTOL * max(abs(row[f"{f}_before"]), 1e-12)
-        ]
-        result[str(row["step_id"])] = changed
-    return result
-
-
-def summarize(raw: RawData) -> dict:
-    """Summary of validated raw data: counts, points per run, ranges, checksums, warnings.
-
-    Deterministic (no timestamps or absolute paths) so the workflow's marker file has
-    reproducible bytes.
+    For jobs downstream of the validation rule, which read only the files they use:
+    the file's own cells are checked again (cheap), the relations between files are not
+    (``load_raw`` did that). Raises :class:`RawDataError`.
     """
-    runs, pol = raw.runs, raw.polarization
-    per_purpose = {p: int((runs["purpose"] == p).sum()) for p in PURPOSES}
-    points = raw.points_per_run()
-    ocv_runs = sorted({str(r) for r in pol.loc[pol["j_A_cm2"] == 0.0, "run_id"]})
-    warnings = []
-    for purpose, n in per_purpose.items():
-        if n == 0:
-            warnings.append(f"runs.csv: no runs of purpose {purpose!r}")
-    no_ocv = sorted(set(points) - set(ocv_runs))
-    if no_ocv:
-        warnings.append(
-            f"polarization.csv: {len(no_ocv)} run(s) without an open-circuit (j = 0) point: "
-            + ", ".join(no_ocv)
-        )
-    if "co2_ppm" not in pol.columns:
-        warnings.append("polarization.csv: no co2_ppm column; the crossover model needs it")
-    for key in CELL_RECOMMENDED:
-        if key not in raw.cell:
-            warnings.append(f"cell.yaml: recommended key {key!r} is missing")
-    samples = raw.step_response.groupby("step_id", sort=True).size()
-
-    def span(frame, col):
-        return [float(frame[col].min()), float(frame[col].max())]
-
-    files = {}
-    for name in RAW_FILES:
-        entry = {"sha256": file_sha256(raw.raw_dir / name)}
-        stem = name.rsplit(".", 1)[0]
-        if stem in TABLES:
-            entry["rows"] = int(len(getattr(raw, stem)))
-        files[name] = entry
-    return {
-        "valid": True,
-        "raw_dir": str(raw.raw_dir),
-        "files": files,
-        "runs": {
-            "n_runs": int(len(runs)),
-            "per_purpose": per_purpose,
-            "run_ids_per_purpose": {
-                p: sorted(str(r) for r in runs.loc[runs["purpose"] == p, "run_id"])
-                for p in PURPOSES
-            },
-            "ranges": {f: span(runs, f) for f in FACTORS},
-        },
-        "polarization": {
-            "n_points": int(len(pol)),
-            "points_per_run": points,
-            "runs_with_ocv": len(ocv_runs),
-            "has_co2_ppm": "co2_ppm" in pol.columns,
-            "ranges": {c: span(pol, c) for c in ("t_h", "j_A_cm2", "V_V")},
-        },
-        "hfr": {
-            "n_readings": int(len(raw.hfr)),
-            "has_t_h": "t_h" in raw.hfr.columns,
-            "ranges": {c: span(raw.hfr, c) for c in ("T_K", "asr_ohm_cm2")},
-        },
-        "steps": {
-            "n_steps": int(len(raw.steps)),
-            "n_samples": int(len(raw.step_response)),
-            "samples_per_step": {str(k): int(v) for k, v in samples.items()},
-            "stepped_parameters": _stepped(raw.steps),
-        },
-        "cell": _plain(raw.cell),
-        "limits": {name: limit_row(name) for name in PHYSICAL_LIMITS},
-        "warnings": warnings,
-    }
-
-
-def limit_row(name: str) -> dict:
-    """One row of the limits table as plain data."""
-    lim = PHYSICAL_LIMITS[name]
-    return {"range": lim.describe(), "low": lim.low, "high": lim.high, "note": lim.note}
-
-
-def limits_table() -> str:
-    """The physical limits as a Markdown table (quoted in the README)."""
-    lines = ["| column | allowed range | note |", "|---|---|---|"]
-    for name, lim in PHYSICAL_LIMITS.items():
-        lines.append(f"| `{name}` | {lim.describe()} | {lim.note} |")
-    return "\n".join(lines)
-
-
-def format_summary(summary: dict) -> str:
-    """A few human-readable lines of ``summarize()`` output (used by the CLI)."""
-    runs = summary["runs"]
-    pol = summary["polarization"]
-    purposes = ", ".join(f"{n} {p}" for p, n in runs["per_purpose"].items())
-    points = list(pol["points_per_run"].values())
-    lines = [
-        f"raw data in {summary['raw_dir']} is valid",
-        f"  runs: {runs['n_runs']} ({purposes})",
-        f"  polarization: {pol['n_points']} points, {min(points)}-{max(points)} per run, "
-        f"{pol['runs_with_ocv']} runs with an OCV point, "
-        f"co2_ppm {'present' if pol['has_co2_ppm'] else 'absent'}",
-        f"  hfr: {summary['hfr']['n_readings']} readings",
-        f"  steps: {summary['steps']['n_steps']} step experiments, "
-        f"{summary['steps']['n_samples']} response samples",
-        f"  cell: active area {summary['cell'].get('active_area_cm2')} cm2",
-    ]
-    lines += [f"  warning: {w}" for w in summary["warnings"]]
-    return "\n".join(lines)
+    path, out = Path(path), _Collector()
+    if table == "cell":
+        result = _read_cell(path, out)
+    else:
+        parsed = _read_table(path, TABLES[table], out)
+        result = None if parsed is None else _convert(*parsed, TABLES[table], out)[0]
+    problems, omitted = out.finish({path.name: 0})
+    if problems:
+        raise RawDataError(problems, path.parent, omitted)
+    return result

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import pandas as pd
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.parameters import K_NAMES, ModelParameters
 from dmfcflow.model.quantities import unit
 
@@ -19,7 +20,7 @@ if TYPE_CHECKING:
 UNITS = {name: unit(name) for name in ("V_th_V", *K_NAMES)}
 
 
-class IdentificationError(ValueError):
+class IdentificationError(DmfcflowError):
     """The data cannot support a stage of the fit (message names stage and data)."""
 
 

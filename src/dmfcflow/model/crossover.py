@@ -1,4 +1,4 @@
-"""Methanol crossover sub-model for the efficiency analysis (SPEC 5.4, 5.8).
+"""Methanol crossover sub-model for the efficiency analysis (paper Sec. 4.2, efficiency eq.).
 
 Measurement. Crossover is measured as the CO2 in the cathode exhaust. Assumptions:
 every methanol molecule that crosses the membrane is oxidised completely to one CO2 at
@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.constants import FARADAY_C_MOL, STANDARD_MOLAR_VOLUME_CM3_MOL
 from dmfcflow.model.quantities import label
 
@@ -49,7 +50,7 @@ ASSUMPTIONS = (
 )
 
 
-class CrossoverError(ValueError):
+class CrossoverError(DmfcflowError):
     """Crossover data or model problem (message names the column or key)."""
 
 

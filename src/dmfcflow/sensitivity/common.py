@@ -6,13 +6,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT, label, unit
 
 FACTOR_UNITS: dict[str, str] = {f: unit(f) for f in OPERATING_POINT}
 FACTOR_LABELS: dict[str, str] = {f: label(f) for f in OPERATING_POINT}
 
 
-class SensitivityError(ValueError):
+class SensitivityError(DmfcflowError):
     """Input the sensitivity study cannot use; the message names run/column/key."""
 
 

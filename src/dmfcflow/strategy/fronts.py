@@ -223,10 +223,11 @@ def strategy_marks(
 
 
 def plot_fronts(
-    regular: pd.DataFrame, adaptive: pd.DataFrame, marks: pd.DataFrame, band_pct, path, title=""
+    regular: pd.DataFrame, adaptive: pd.DataFrame, marks: pd.DataFrame, band_pct, title=""
 ):
-    """Left: the regular front with marked strategies; right: efficiency per adjustments."""
-    from dmfcflow.report.plotting import plt, savefig
+    """Figure. Left: the regular front with marked strategies; right: the best efficiency
+    per number of adjustments (deviation in %, efficiency in %)."""
+    from dmfcflow.report.plotting import plt
 
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
     for k, (method, g) in enumerate(regular.groupby("method", sort=True)):
@@ -269,4 +270,4 @@ def plot_fronts(
         xticks=list(adaptive["n_adjustments"]),
     )
     fig.tight_layout()
-    savefig(fig, path)
+    return fig

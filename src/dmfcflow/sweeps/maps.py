@@ -38,9 +38,9 @@ def map_summary(table: pd.DataFrame) -> dict:
     }
 
 
-def plot_maps(table: pd.DataFrame, path, title: str = "") -> None:
-    """Heat maps over band (x) and V_set (y), one row of panels per j range."""
-    from dmfcflow.report.plotting import plt, savefig
+def plot_maps(table: pd.DataFrame, title: str = ""):
+    """Figure: heat maps over band (x, %) and V_set (y, V), one row of panels per j range."""
+    from dmfcflow.report.plotting import plt
 
     ranges = list(table.groupby(["j_min_A_cm2", "j_max_A_cm2"], sort=True))
     fig, axes = plt.subplots(
@@ -67,7 +67,7 @@ def plot_maps(table: pd.DataFrame, path, title: str = "") -> None:
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    savefig(fig, path)
+    return fig
 
 
 def _edges(centres: np.ndarray) -> np.ndarray:
