@@ -5,6 +5,7 @@ import pandas as pd
 
 from dmfcflow.model.crossover import CrossoverModel
 from dmfcflow.paper import operating_point, paper
+from dmfcflow.report.plotting import savefig
 from dmfcflow.strategy import OperatingPoint, Strategy, model_voltage_fn
 from dmfcflow.strategy.fronts import (
     RegularFrontProblem,
@@ -50,7 +51,8 @@ def main(snakemake):
     write_csv(regular, snakemake.output.regular)
     write_csv(adaptive, snakemake.output.adaptive)
     write_csv(marks, snakemake.output.marks)
-    plot_fronts(regular, adaptive, marks, scenario.band_pct, snakemake.output.figure, scenario.name)
+    figure = plot_fronts(regular, adaptive, marks, scenario.band_pct, scenario.name)
+    savefig(figure, snakemake.output.figure)
 
 
 run(snakemake, main)
