@@ -225,3 +225,25 @@ def test_invalid_efficiency_never_reaches_a_figure_or_a_mean():
     }
     assert not efficiency_valid(-0.1, 0.2) and not efficiency_valid(0.3, 1.2)
     assert efficiency_valid(0.3, 0.2)
+
+
+def test_editing_one_set_point_changes_only_its_chunks():
+    spec = {
+        "V_set_V": [0.2, 0.25, 0.3, 0.35],
+        "band_pct": [10.0, 20.0],
+        "j_min_A_cm2": 0.02,
+        "j_max_A_cm2": 0.06,
+        "chunk_size": 2,
+    }
+    edited = {**spec, "V_set_V": [0.2, 0.25, 0.31, 0.35]}
+    changed = [
+        i
+        for i in range(n_chunks("m", spec))
+        if chunk_scenarios("m", spec, i) != chunk_scenarios("m", edited, i)
+    ]
+    assert changed == [2]  # the chunk params of every other job are unchanged
+    ids = [
+        s["id"]
+        for s in sweep_scenarios("m", {**spec, "V_set_V": {"start": 0.2, "stop": 0.35, "num": 4}})
+    ]
+    assert ids == [s["id"] for s in sweep_scenarios("m", spec)]
