@@ -66,6 +66,18 @@ CONVERGENCE_FIGURE = "results/strategy/{scenario}/convergence.png"
 PLANT_CHECK = "results/strategy/{scenario}/plant_check.csv"
 STRATEGY_SUMMARY = "results/strategy/summary.csv"
 SCENARIOS_FIGURE = "results/strategy/scenarios.png"
+# trade-off fronts per scenario and the comparison of both objectives
+FRONT_REGULAR = "results/strategy/{scenario}/front_regular.csv"
+FRONT_ADAPTIVE = "results/strategy/{scenario}/front_adaptive.csv"
+FRONT_MARKS = "results/strategy/{scenario}/front_marks.csv"
+FRONT_FIGURE = "results/strategy/{scenario}/front.png"
+EFFICIENCY_OBJECTIVES = "results/analysis/efficiency_objectives.csv"
+EFFICIENCY_CLAIMS = "results/analysis/efficiency_claims.csv"
+# requirement maps (config sweeps)
+SWEEP_CHUNK = "results/sweeps/{sweep}/chunk_{chunk}.csv"
+SWEEP_MAP = "results/sweeps/{sweep}/map.csv"
+SWEEP_MAP_SUMMARY = "results/sweeps/{sweep}/map.json"
+SWEEP_MAP_FIGURE = "results/sweeps/{sweep}/map.png"
 # Stages 8-10, analyses
 EFFICIENCY_TABLE = "results/analysis/{scenario}/efficiency.csv"
 EFFICIENCY_SUMMARY = "results/analysis/{scenario}/efficiency_summary.json"

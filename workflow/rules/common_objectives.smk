@@ -4,7 +4,6 @@ from dmfcflow.sweeps.grid import chunk_scenarios, n_chunks, sweep_settings
 # sweeps.smk): which scenarios optimise efficiency, their settings, and the sweep chunks.
 
 SWEEPS = config.get("sweeps") or {}
-SWEEP_DIR = "results/sweeps/{sweep}"
 
 
 wildcard_constraints:
@@ -14,9 +13,7 @@ wildcard_constraints:
 def sweep_chunks(wildcards):
     spec = SWEEPS[wildcards.sweep]
     n = n_chunks(wildcards.sweep, spec)
-    return expand(
-        f"{SWEEP_DIR}/chunk_{{chunk}}.csv", sweep=wildcards.sweep, chunk=range(n)
-    )
+    return expand(SWEEP_CHUNK, sweep=wildcards.sweep, chunk=range(n))
 
 
 OBJECTIVES = config.get("objectives") or {}
@@ -36,7 +33,7 @@ def scenario_load_weighting(name):
 def objective_inputs(wildcards):
     """The crossover model, for efficiency scenarios only (deviation jobs do not read it)."""
     if scenario_objective(wildcards.scenario) == "efficiency":
-        return ["results/fit/crossover.json"]
+        return [CROSSOVER_MODEL]
     return []
 
 

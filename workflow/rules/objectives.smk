@@ -3,19 +3,16 @@
 rule strategy_front:
     input:
         coefficients=ACTIVE_COEFFICIENTS,
-        crossover="results/fit/crossover.json",
+        crossover=CROSSOVER_MODEL,
         strategies=lambda w: expand(
-            f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
-            scenario=w.scenario,
-            strategy=KINDS,
-            algorithm=ALGORITHMS,
+            STRATEGY_RESULT, scenario=w.scenario, kind=KINDS, algorithm=ALGORITHMS
         ),
     output:
-        regular=f"{STRATEGY_DIR}/front_regular.csv",
-        adaptive=f"{STRATEGY_DIR}/front_adaptive.csv",
-        marks=f"{STRATEGY_DIR}/front_marks.csv",
+        regular=FRONT_REGULAR,
+        adaptive=FRONT_ADAPTIVE,
+        marks=FRONT_MARKS,
         figure=report(
-            f"{STRATEGY_DIR}/front.png",
+            FRONT_FIGURE,
             caption="../report/strategy_front.rst",
             category="6 Strategies",
             subcategory="{scenario}",
@@ -40,11 +37,11 @@ rule strategy_front:
 
 rule analysis_objectives:
     input:
-        adaptive=expand(f"{STRATEGY_DIR}/front_adaptive.csv", scenario=SCENARIOS),
-        marks=expand(f"{STRATEGY_DIR}/front_marks.csv", scenario=SCENARIOS),
+        adaptive=expand(FRONT_ADAPTIVE, scenario=SCENARIOS),
+        marks=expand(FRONT_MARKS, scenario=SCENARIOS),
     output:
-        table="results/analysis/efficiency_objectives.csv",
-        claims="results/analysis/efficiency_claims.csv",
+        table=EFFICIENCY_OBJECTIVES,
+        claims=EFFICIENCY_CLAIMS,
     log:
         "logs/analysis/efficiency_objectives.log",
     conda:
@@ -57,7 +54,7 @@ rule analysis_objectives:
 
 
 STAGE_TARGETS["objectives"] = [
-    *expand(f"{STRATEGY_DIR}/front.png", scenario=SCENARIOS),
-    "results/analysis/efficiency_objectives.csv",
-    "results/analysis/efficiency_claims.csv",
+    *expand(FRONT_FIGURE, scenario=SCENARIOS),
+    EFFICIENCY_OBJECTIVES,
+    EFFICIENCY_CLAIMS,
 ]

@@ -34,7 +34,7 @@ rule summary:
         crossover=CROSSOVER_MODEL,
         sensitivity=SENSITIVITY_PAPER_COMPARISON,
         response=RESPONSE_TABLE,
-        efficiency_claims="results/analysis/efficiency_claims.csv",
+        efficiency_claims=EFFICIENCY_CLAIMS,
         scenarios=expand(SCENARIO_SUMMARY, scenario=SCENARIOS),
         curves=expand(CURVES, scenario=SCENARIOS),
         schema="workflow/schemas/summary.schema.yaml",

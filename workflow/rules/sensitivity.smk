@@ -1,6 +1,7 @@
 # Stage 5: main-effects sensitivity study (paper Sec. 2.2, Fig. 2): the design data and
 # the model sweeps, and both beside the paper's findings.
 
+
 rule sensitivity_main_effects:
     input:
         curves=COMPENSATED,

@@ -4,9 +4,9 @@
 rule sweep_chunk:
     input:
         coefficients=ACTIVE_COEFFICIENTS,
-        crossover="results/fit/crossover.json",
+        crossover=CROSSOVER_MODEL,
     output:
-        f"{SWEEP_DIR}/chunk_{{chunk}}.csv",
+        SWEEP_CHUNK,
     log:
         "logs/sweeps/{sweep}/chunk_{chunk}.log",
     conda:
@@ -24,10 +24,10 @@ rule sweep_map:
     input:
         chunks=sweep_chunks,
     output:
-        table=f"{SWEEP_DIR}/map.csv",
-        summary=f"{SWEEP_DIR}/map.json",
+        table=SWEEP_MAP,
+        summary=SWEEP_MAP_SUMMARY,
         figure=report(
-            f"{SWEEP_DIR}/map.png",
+            SWEEP_MAP_FIGURE,
             caption="../report/sweep_map.rst",
             category="9 Requirement maps",
             subcategory="{sweep}",
@@ -40,4 +40,4 @@ rule sweep_map:
         "../scripts/sweep_map.py"
 
 
-STAGE_TARGETS["sweeps"] = expand(f"{SWEEP_DIR}/map.csv", sweep=list(SWEEPS))
+STAGE_TARGETS["sweeps"] = expand(SWEEP_MAP, sweep=list(SWEEPS))
