@@ -6,6 +6,9 @@
 * :mod:`.runner` -- GA / PSO runs, seeded, with convergence history
 * :mod:`.kinds` -- the solve entry point over the kind; :mod:`.regular`, :mod:`.adaptive`
 * :mod:`.reference` -- deterministic reference search and certification
+* :mod:`.objectives`, :mod:`.efficient`, :mod:`.scan`, :mod:`.fronts` -- the efficiency
+  objective (``efficiency_fn``, load weights), its GA/PSO problems, the grid-exact
+  reference (dynamic programming over switch points) and the trade-off fronts
 * :mod:`.curves`, :mod:`.plant`, :mod:`.figures` -- curves, bench check, figures
 """
 
