@@ -6,11 +6,13 @@ from 10 to 100 to 1,000 to 10,000 scenarios. Run from the repository root after 
 (``snakemake -c2 results/model/coefficients.csv results/fit/crossover.json``)::
 
     PYTHONPATH=$PWD/src python benchmarks/bench_sweep.py [--sizes 10 100 1000 10000]
-        [--cores 2] [--chunk-size 100]
+        [--cores 2] [--chunk-size 500]
 
 Each size is a sweep ``bench_<n>`` added through an extra ``--configfile``; only the
 sweep rules may run (``--allowed-rules``), from a clean ``results/sweeps/bench_<n>/``.
-Prints a table and a JSON record.
+Prints a table and a JSON record. The default chunk of 500 scenarios gives each of the
+two cores one chunk of the 1,000-scenario map: a chunk job pays ~2-10 s of Python imports
+(pandas, scipy, pymoo; more under load) before ~30 ms per scenario of solving.
 """
 
 from __future__ import annotations
@@ -86,7 +88,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000])
     ap.add_argument("--cores", type=int, default=2)
-    ap.add_argument("--chunk-size", type=int, default=100)
+    ap.add_argument("--chunk-size", type=int, default=500)
     ap.add_argument("--budget-s", type=float, default=60.0, help="target for 1,000 scenarios")
     args = ap.parse_args(argv)
     for need in ("results/model/coefficients.csv", "results/fit/crossover.json"):

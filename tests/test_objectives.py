@@ -247,3 +247,49 @@ def test_editing_one_set_point_changes_only_its_chunks():
         for s in sweep_scenarios("m", {**spec, "V_set_V": {"start": 0.2, "stop": 0.35, "num": 4}})
     ]
     assert ids == [s["id"] for s in sweep_scenarios("m", spec)]
+
+
+def test_claims_compare_objectives_and_band_costs():
+    from dmfcflow.analysis.objectives import band_cost_claims, objective_table, scenario_claims
+
+    def marks(eta_reg, eta_ada, dev_ada):
+        return pd.DataFrame(
+            {
+                "objective": ["deviation", "deviation", "none"],
+                "kind": ["regular", "adaptive", "case"],
+                "algorithm": ["GA", "GA", "none"],
+                "n_adjustments": [0, 1, 0],
+                "max_abs_deviation_pct": [25.0, dev_ada, 40.0],
+                "mean_eta_pct": [eta_reg, eta_ada, 15.0],
+            }
+        )
+
+    def front(etas):
+        return pd.DataFrame(
+            {
+                "n_adjustments": [0, 1, 2],
+                "status": ["infeasible", "ok", "ok"],
+                "mean_eta_pct": [np.nan, *etas],
+                "max_abs_deviation_pct": [np.nan, 1.0, 1.0],
+            }
+        )
+
+    req = {"V_set_V": 0.3, "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06}
+    wide = objective_table(
+        "wide", {**req, "band_pct": 20.0}, marks(6.3, 6.4, 20.0), front([17.7, 19.4])
+    )
+    tight = objective_table(
+        "tight", {**req, "band_pct": 15.0}, marks(6.3, 7.8, 15.0), front([10.1, 19.0])
+    )
+    twin = objective_table(
+        "twin", {**req, "band_pct": 20.0}, marks(6.3, 6.4, 20.0), front([17.7, 19.4])
+    )
+    claims = {c["claim"]: c for c in scenario_claims(wide)}
+    assert claims["adaptive raises mean efficiency over regular (deviation, GA)"]["holds"]
+    assert not claims["holding the band without sacrificing efficiency (deviation objective)"][
+        "holds"
+    ]
+    assert claims["holding the band without sacrificing efficiency (efficiency objective)"]["holds"]
+    costs = band_cost_claims({"wide": wide, "tight": tight, "twin": twin})
+    assert len(costs) == 3  # the twin requirement is not compared again
+    assert "cost 7.60 points" in costs[1]["ours"] and "cost 0.40 points" in costs[2]["ours"]

@@ -136,7 +136,13 @@ def scenario_claims(table: pd.DataFrame) -> list[dict]:
 def band_cost_claims(tables: dict[str, pd.DataFrame]) -> list[dict]:
     """Efficiency cost of a tighter band: scenario pairs with equal V_set and j range."""
     rows = []
-    items = list(tables.items())
+    # one scenario per requirement (an efficiency-objective twin has the same fronts)
+    seen, items = set(), []
+    for name, table in tables.items():
+        key = tuple(table[k].iloc[0] for k in ("V_set_V", "band_pct", "j_min_A_cm2", "j_max_A_cm2"))
+        if key not in seen:
+            seen.add(key)
+            items.append((name, table))
     for (a, ta), (b, tb) in ((x, y) for i, x in enumerate(items) for y in items[i + 1 :]):
         key = ("V_set_V", "j_min_A_cm2", "j_max_A_cm2")
         if (
