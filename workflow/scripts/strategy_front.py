@@ -14,9 +14,11 @@ from dmfcflow.strategy.fronts import (
     regular_front_nsga2,
     regular_front_scan,
     strategy_marks,
+    with_strategy_points,
 )
 from dmfcflow.strategy.io import check_cases, load_coefficients, scenario_and_bounds
 from dmfcflow.strategy.objectives import load_weights, model_efficiency_fn
+from dmfcflow.strategy.reference import candidate_grid
 from dmfcflow.strategy.scan import GridScan
 from dmfcflow.workflow_support import run, write_csv
 
@@ -29,7 +31,16 @@ def main(snakemake):
     efficiency_fn = model_efficiency_fn(voltage_fn, crossover, p.LHV_kJ_mol)
     j = scenario.j_grid(p.j_grid_points)
     weights = load_weights(p.load_weighting, j)
-    scan = GridScan.build(voltage_fn, efficiency_fn, bounds, p.reference_grid_points, j, weights)
+    strategies = [Strategy.from_json(path) for path in snakemake.input.strategies]
+    # the candidate grid plus every operating point of the scenario's strategies, so that
+    # schedules the optimisers found off the grid are candidates of the fronts too
+    scan = GridScan.of_points(
+        voltage_fn,
+        efficiency_fn,
+        with_strategy_points(candidate_grid(bounds, p.reference_grid_points), strategies),
+        j,
+        weights,
+    )
     problem = RegularFrontProblem(scenario, voltage_fn, efficiency_fn, bounds, j, weights)
     nsga = regular_front_nsga2(problem, p.fronts["pop_size"], p.fronts["n_gen"], p.seed)
     regular = pd.concat([nsga, regular_front_scan(scan, scenario.V_set_V)], ignore_index=True)
@@ -46,7 +57,6 @@ def main(snakemake):
     cases["paper regular optimum (GA)"] = OperatingPoint.from_vector(
         operating_point(paper()["regular_optimum"])
     )
-    strategies = [Strategy.from_json(path) for path in snakemake.input.strategies]
     marks = strategy_marks(strategies, cases, scenario, voltage_fn, efficiency_fn, j, weights)
     write_csv(regular, snakemake.output.regular)
     write_csv(adaptive, snakemake.output.adaptive)

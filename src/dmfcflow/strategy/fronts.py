@@ -110,6 +110,12 @@ def regular_front_nsga2(problem: RegularFrontProblem, pop_size: int, n_gen: int,
     return _frame("NSGA-II", worst[keep], mean[keep], X[keep])
 
 
+def with_strategy_points(X, strategies) -> np.ndarray:
+    """Candidates ``X`` (N, 4) followed by the operating points of ``strategies``' sections."""
+    extra = [s.point.vector() for st in strategies for s in st.sections]
+    return np.vstack([X, *extra]) if extra else np.asarray(X, dtype=float)
+
+
 def changed_variables(points, tol_rel: float = 1e-6, span=None) -> str:
     """Which variables change at each switch, e.g. ``"C_M_mol_L+F_A_sccm;T_K"``."""
     out = []
