@@ -1,5 +1,5 @@
 # dmfcflow configuration. Every key is documented (with its default) in
-# workflow/schemas/config.schema.yaml and in the README's "Configuration" section.
+# workflow/schemas/config.schema.yaml and in config/README.md.
 
 # Folder with the raw test runs (data contract: README "Raw data").
 raw_dir: data/raw
@@ -58,7 +58,7 @@ fit:
   max_nfev: 400
   # Runs with more points than this are binned onto a current grid before the fit (bin
   # means), so densely logged campaigns (1 Hz) fit as fast as the shipped one.
-  max_points_per_run: 200
+  max_points_per_run: 100
   # Run purposes the model is trained on, and those it is validated against.
   train_purposes: [design, degradation]
   validation_purposes: [validation]

@@ -12,7 +12,7 @@ rule analysis_efficiency:
         figure=report(
             EFFICIENCY_FIGURE,
             caption="../report/analysis_efficiency.rst",
-            category="8 Efficiency",
+            category="08 Efficiency",
             subcategory="{scenario}",
         ),
     log:
@@ -40,7 +40,7 @@ rule analysis_efficiency_validation:
         figure=report(
             EFFICIENCY_VALIDATION_FIGURE,
             caption="../report/analysis_efficiency_validation.rst",
-            category="8 Efficiency",
+            category="08 Efficiency",
             subcategory="validation runs",
         ),
     log:
@@ -65,13 +65,13 @@ rule analysis_mechanism:
         figure=report(
             MECHANISM_FIGURE,
             caption="../report/analysis_mechanism.rst",
-            category="9 Mechanism",
+            category="09 Mechanism",
             subcategory="{scenario}",
         ),
         profiles_figure=report(
             PROFILES_FIGURE,
             caption="../report/analysis_profiles.rst",
-            category="9 Mechanism",
+            category="09 Mechanism",
             subcategory="{scenario}",
         ),
     log:
@@ -111,6 +111,29 @@ rule analysis_response:
         "../scripts/analysis_response.py"
 
 
+# One glance at a scenario; it needs the efficiency of stage 8 besides the strategy stage.
+rule strategy_overview:
+    input:
+        curves=CURVES,
+        plant=PLANT_CHECK,
+        efficiency=EFFICIENCY_TABLE,
+    output:
+        report(
+            OVERVIEW_FIGURE,
+            caption="../report/strategy_overview.rst",
+            category="06 Strategies",
+            subcategory="{scenario}",
+        ),
+    log:
+        "logs/strategy/{scenario}/overview.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenario=lambda w: config["scenarios"][w.scenario],
+    script:
+        "../scripts/strategy_overview.py"
+
+
 STAGE_TARGETS["analysis"] = [
     *expand(
         [
@@ -126,4 +149,5 @@ STAGE_TARGETS["analysis"] = [
     ),
     *rules.analysis_efficiency_validation.output,
     *rules.analysis_response.output,
+    *expand(OVERVIEW_FIGURE, scenario=SCENARIOS),
 ]

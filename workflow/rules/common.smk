@@ -5,6 +5,7 @@ import shlex
 from importlib.resources import files
 from pathlib import Path
 
+from dmfcflow.bench.parameters import bench_parameter_file
 from dmfcflow.config import check_config
 
 check_config(config, files=workflow.configfiles)
@@ -64,6 +65,8 @@ CURVES = "results/strategy/{scenario}/curves.csv"
 STRATEGIES_FIGURE = "results/strategy/{scenario}/strategies.png"
 CONVERGENCE_FIGURE = "results/strategy/{scenario}/convergence.png"
 PLANT_CHECK = "results/strategy/{scenario}/plant_check.csv"
+POWER_FIGURE = "results/strategy/{scenario}/power.png"
+OVERVIEW_FIGURE = "results/strategy/{scenario}/overview.png"
 STRATEGY_SUMMARY = "results/strategy/summary.csv"
 SCENARIOS_FIGURE = "results/strategy/scenarios.png"
 # trade-off fronts per scenario and the comparison of both objectives
@@ -100,19 +103,29 @@ SCENARIO_REPORT = "results/reports/scenario_{scenario}.html"
 CAMPAIGN_REPORT_NOTEBOOK = "results/reports/campaign.ipynb"
 CAMPAIGN_REPORT = "results/reports/campaign.html"
 
-# The virtual bench's parameter file: the configured one, or the calibrated set shipped in
-# the package. Rules that run the bench take it as an input, so a recalibration reruns them.
-BENCH_PARAMETERS = config["bench"].get("parameters") or str(
-    files("dmfcflow") / "bench" / "calibrated.yaml"
-)
+# The virtual bench's parameter file: the configured one (a shipped set's name or a path),
+# or the calibrated set shipped in the package. Rules that run the bench take it as an
+# input, so a recalibration reruns them (local: a module prefix does not move it).
+BENCH_PARAMETERS = local(str(bench_parameter_file(config["bench"].get("parameters"))))
+
+# Files that ship with the workflow (notebooks, schemas), resolved from this file's own
+# location, so that the workflow also runs as another workflow's `module`.
+WORKFLOW_DIR = Path(workflow.current_basedir.get_path_or_uri(secret_free=True)).parent
+
+
+def workflow_file(relative):
+    """Absolute path of a file inside the workflow folder (e.g. "notebooks/x.ipynb")."""
+    return str(WORKFLOW_DIR / relative)
+
 
 # Each rule file registers its final outputs here; `rule all` asks for all of them.
 STAGE_TARGETS = {}
 
 
 def raw_file(name, ext="csv"):
-    """Path of a raw-data file in the configured raw_dir."""
-    return str(RAW_DIR / f"{name}.{ext}")
+    """Path of a raw-data file in the configured raw_dir (relative to the working
+    directory: marked local, so a host workflow's module prefix does not move it)."""
+    return local(str(RAW_DIR / f"{name}.{ext}"))
 
 
 def raw_files():
@@ -137,7 +150,7 @@ def all_targets(wildcards):
 def bench_truth_file(wildcards):
     """The virtual bench's truth file, when the raw data come from the bench."""
     path = RAW_DIR / "bench_truth.json"
-    return [str(path)] if path.exists() else []
+    return [local(str(path))] if path.exists() else []
 
 
 def papermill_parameters(wildcards, input):
