@@ -14,6 +14,7 @@ validate(config, schema="workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/common_objectives.smk"
 
 
 wildcard_constraints:
@@ -34,6 +35,8 @@ include: "workflow/rules/validate.smk"
 include: "workflow/rules/preprocess.smk"
 include: "workflow/rules/fit.smk"
 include: "workflow/rules/strategy.smk"
+include: "workflow/rules/objectives.smk"
+include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/bench.smk"
 include: "workflow/rules/deployment.smk"

@@ -39,6 +39,7 @@ rule summary:
         ),
         **if_stage("response", {"response": RESPONSE_TABLE}),
         **if_stage("plant", {"bench": BENCH_PARAMETERS}),
+        **if_stage("efficiency", {"efficiency_claims": EFFICIENCY_CLAIMS}),
         audit=AUDIT_REACHABILITY,
         paper_points=AUDIT_PAPER_POINTS,
         validated=VALIDATED,

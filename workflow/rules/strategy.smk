@@ -9,6 +9,7 @@ rule strategy_solve:
         # the ensemble and mismatch of the robust band (none for a manual margin_pct)
         unpack(uncertainty_inputs),
         coefficients=ACTIVE_COEFFICIENTS,
+        crossover=lambda w: objective_inputs(w),
     output:
         f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
     log:
@@ -31,6 +32,7 @@ rule strategy_solve:
         bounds=STRATEGY_BOUNDS,
         robustness=lambda w: robustness_params(w.scenario),
         adjustable=lambda w: adjustable_params(w.kind),
+        objective=lambda w: objective_params(w),
     script:
         "../scripts/strategy_solve.py"
 
@@ -39,6 +41,7 @@ rule strategy_certify:
     input:
         unpack(uncertainty_inputs),
         coefficients=ACTIVE_COEFFICIENTS,
+        crossover=lambda w: objective_inputs(w),
         regular=lambda w: expand(
             f"{STRATEGY_DIR}/regular_{{algorithm}}.json",
             scenario=w.scenario,
@@ -65,6 +68,7 @@ rule strategy_certify:
         # collapsed onto the value of a factor constant in the data (common.smk)
         bounds=STRATEGY_BOUNDS,
         robustness=lambda w: robustness_params(w.scenario),
+        objective=lambda w: objective_params(w),
     script:
         "../scripts/strategy_certify.py"
 

@@ -29,6 +29,7 @@ def main(snakemake):
         bench_parameters=inp.get("bench"),
         skipped=snakemake.params.skipped,
         constant_factors=snakemake.params.constant_factors,
+        efficiency_claims=inp.get("efficiency_claims"),
     )
     check_summary(json.loads(json.dumps(summary, default=float)), inp.schema)
     write_json(summary, snakemake.output.summary)

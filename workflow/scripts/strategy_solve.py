@@ -3,9 +3,12 @@
 Robust kinds hold the band for the prediction band (bootstrap ensemble quantile plus the
 validation mismatch) unless the scenario sets a manual margin_pct. An infeasible
 scenario is a result (status "infeasible" / "infeasible_at_confidence"), not a failed job.
+A scenario with ``objective: efficiency`` maximises the mean efficiency in the band
+instead (the efficiency from the nominal model and the crossover sub-model).
 """
 
 from dmfcflow.strategy import model_voltage_fn, solve_strategy
+from dmfcflow.strategy.efficient import efficiency_setup
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
 from dmfcflow.strategy.kinds import kind_spec
 from dmfcflow.strategy.robust import finish, load_uncertainty, robust_voltage_fn
@@ -24,6 +27,17 @@ def main(snakemake):
             snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
         )
     robust = unc is not None and kind_spec(w.kind).robust
+    objective = {}
+    if p.objective:
+        objective = efficiency_setup(
+            w.kind,
+            scenario,
+            nominal,
+            bounds,
+            snakemake.input.crossover[0],
+            p.objective,
+            p.optimisation["j_grid_points"],
+        )
     strategy = solve_strategy(
         w.kind,
         scenario,
@@ -33,6 +47,7 @@ def main(snakemake):
         **p.optimisation,
         **p.weights,
         adjustable=p.adjustable,
+        **objective,
         coefficients_sha256=coefficients_digest(coefficients),
     )
     write_json(finish(strategy, w.kind, nominal, unc, robust).to_json(), snakemake.output[0])

@@ -342,8 +342,12 @@ def paper_comparison(
     response: pd.DataFrame,
     sensitivity: pd.DataFrame,
     curves: dict[str, pd.DataFrame],
+    efficiency_claims: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """Every number the paper reports that this workflow reproduces, beside ours.
+
+    ``efficiency_claims`` (``results/analysis/efficiency_claims.csv``) adds the paper's
+    efficiency claims (Sec. 4.2, Fig. 9) checked with both objectives on paper_baseline.
 
     The paper's numbers come from :mod:`dmfcflow.paper` (``yang2019.yaml``); the table's
     columns are documented in ``docs/`` and ``workflow/schemas/summary.schema.yaml``.
@@ -362,7 +366,17 @@ def paper_comparison(
     _compare_strategies(add, summary, doc)
     _compare_mechanism_efficiency(add, summary, doc)
     _compare_response_sensitivity(add, response, sensitivity, doc)
+    if efficiency_claims is not None:
+        _compare_efficiency_claims(add, efficiency_claims)
     return pd.DataFrame(rows)
+
+
+def _compare_efficiency_claims(add, claims: pd.DataFrame) -> None:
+    """The paper's efficiency claims on paper_baseline, both objectives (Sec. 4.2, Fig. 9)."""
+    base = claims[(claims["scenario"] == "paper_baseline") & claims["paper"].notna()]
+    for row in base.itertuples():
+        holds = {True: "holds", False: "does not hold"}.get(row.holds, "")
+        add(f"efficiency claim: {row.claim}", row.paper, row.ours, "%", f"{holds}; {row.note}")
 
 
 def scenario_summary_from_files(
@@ -443,6 +457,7 @@ def build_summary(
     skipped: Mapping[str, str] | None = None,
     design: str | Path | None = None,
     constant_factors: Mapping[str, float] | None = None,
+    efficiency_claims: str | Path | None = None,
 ) -> tuple[dict, pd.DataFrame]:
     """summary.json's content and the paper-comparison table from the stage artifacts.
 
@@ -457,6 +472,8 @@ def build_summary(
     ``crossover``, ``sensitivity`` and ``response`` are None or "" when their stage is
     skipped; ``skipped`` maps every skipped stage to its sentence (``skipped`` in the
     summary, only when a stage is skipped); ``design`` is the main-effects design JSON.
+    ``efficiency_claims`` is the efficiency-claims CSV of the objectives comparison (adds
+    its rows when given).
     """
     missing = sorted(set(scenarios) - set(curves))
     if missing:
@@ -492,6 +509,7 @@ def build_summary(
         _optional_csv(response),
         _optional_csv(sensitivity),
         {name: pd.read_csv(path) for name, path in curves.items()},
+        None if efficiency_claims is None else pd.read_csv(efficiency_claims),
     )
     summary["paper_comparison"] = (
         comparison.astype(object).where(comparison.notna(), None).to_dict(orient="records")

@@ -13,9 +13,11 @@ from dataclasses import dataclass
 from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.strategy.actuators import FLOWS, choose_fixed
 from dmfcflow.strategy.adaptive import solve_adaptive
+from dmfcflow.strategy.efficient import solve_efficiency
+from dmfcflow.strategy.objectives import check_objective
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, StrategyError, VoltageFn
 from dmfcflow.strategy.regular import solve_regular
-from dmfcflow.strategy.types import KINDS, Strategy
+from dmfcflow.strategy.types import KINDS, Deviation, Strategy
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,8 @@ def solve_strategy(
     w1: float | None = None,
     w2: float | None = None,
     adjustable: tuple[str, ...] | None = None,
+    objective: str = "deviation",
+    efficiency: dict | None = None,
     **settings,
 ) -> Strategy:
     """Solve the ``kind`` strategy of ``scenario`` with ``algorithm`` on ``voltage_fn``.
@@ -62,8 +66,37 @@ def solve_strategy(
     only; ``adjustable`` (adaptive kinds) are the variables that may change between
     sections (the kind's own set wins). The result is labelled ``kind``. An infeasible
     scenario is a result (status "infeasible"), not an error.
+
+    ``objective="efficiency"`` maximises the mean efficiency in the band instead
+    (:func:`~dmfcflow.strategy.efficient.solve_efficiency`); ``efficiency`` then holds
+    ``efficiency_fn``, ``weights`` and (adaptive) ``n_sections``, ``load_weighting``.
+    Actuator restrictions are not part of that problem: a kind with fixed variables
+    (adaptive_flows) is then an infeasible result that says so.
     """
     spec = kind_spec(kind)
+    if objective == "efficiency":
+        if not efficiency or "efficiency_fn" not in efficiency:
+            raise StrategyError("objective efficiency needs an efficiency_fn (crossover model)")
+        if spec.adjustable is not None:
+            return Strategy(
+                scenario,
+                kind,
+                algorithm,
+                (),
+                "infeasible",
+                Deviation.of([]),
+                message="objective efficiency does not support fixed actuators "
+                f"(kind {kind} adjusts only {', '.join(spec.adjustable)}); use objective "
+                "deviation for it",
+                objective="efficiency",
+            )
+        fn = efficiency["efficiency_fn"]
+        extra = {k: v for k, v in efficiency.items() if k != "efficiency_fn"}
+        strategy = solve_efficiency(
+            spec.base, scenario, voltage_fn, fn, bounds, algorithm, **extra, **settings
+        )
+        return dataclasses.replace(strategy, kind=kind)
+    check_objective(objective)
     if spec.base == "regular":
         return solve_regular(scenario, voltage_fn, bounds, algorithm, **settings)
     if w1 is None or w2 is None:

@@ -1,0 +1,43 @@
+# Requirement maps (config sweeps.<name>): a grid of scenarios V_set x band (x j range),
+# solved in independent chunks over a shared candidate grid. Each chunk job gets only its
+# own scenario list as a param, so editing a sweep reruns only the chunks that changed.
+rule sweep_chunk:
+    input:
+        coefficients=ACTIVE_COEFFICIENTS,
+        crossover=CROSSOVER_MODEL,
+    output:
+        SWEEP_CHUNK,
+    log:
+        "logs/sweeps/{sweep}/chunk_{chunk}.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    params:
+        scenarios=lambda w: chunk_scenarios(w.sweep, SWEEPS[w.sweep], int(w.chunk)),
+        settings=lambda w: sweep_settings(SWEEPS[w.sweep]),
+        bounds=config["bounds"],
+        LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
+    script:
+        "../scripts/sweep_chunk.py"
+
+
+rule sweep_map:
+    input:
+        chunks=sweep_chunks,
+    output:
+        table=SWEEP_MAP,
+        summary=SWEEP_MAP_SUMMARY,
+        figure=report(
+            SWEEP_MAP_FIGURE,
+            caption="../report/sweep_map.rst",
+            category="9 Requirement maps",
+            subcategory="{sweep}",
+        ),
+    log:
+        "logs/sweeps/{sweep}/map.log",
+    conda:
+        "../envs/dmfcflow.yaml"
+    script:
+        "../scripts/sweep_map.py"
+
+
+STAGE_TARGETS["sweeps"] = expand(SWEEP_MAP, sweep=list(SWEEPS))
