@@ -49,3 +49,15 @@ def test_transitive_imports_are_followed():
 def test_sources_are_sorted_and_exist():
     files = package_sources(SCRIPTS / "validate_raw.py")
     assert files == sorted(files) and all(Path(f).is_file() for f in files)
+
+
+def test_every_script_rule_declares_its_package_code():
+    import re
+
+    rules_dir = SCRIPTS.parent / "rules"
+    for path in sorted(rules_dir.glob("*.smk")):
+        for block in re.split(r"(?m)^(?=rule \w+:)", path.read_text())[1:]:
+            script = re.search(r'script:\n\s+"\.\./scripts/(\w+\.py)"', block)
+            if script:
+                name = block.split(":", 1)[0]
+                assert f'code=package_code("{script.group(1)}")' in block, (path.name, name)

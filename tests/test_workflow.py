@@ -275,3 +275,23 @@ def test_workflow_runs_as_a_module_of_another_workflow(run, tmp_path, prefix):
     target = f"{prefix}/results/summary.json" if prefix else "results/summary.json"
     _snakemake(host, target)
     assert (host / target).read_bytes() == (d / "results/summary.json").read_bytes()
+
+
+def test_editing_package_code_reruns_exactly_the_jobs_that_import_it(run):
+    """A package module is a declared input of the jobs whose scripts import it."""
+    import os
+
+    from dmfcflow.sources import package_root
+
+    d, _ = run
+    module = package_root() / "identification" / "varpro.py"
+    stat = module.stat()
+    try:
+        os.utime(module, (stat.st_atime, time.time() + 60))
+        out = _snakemake(d, "-n", cores=False).stdout
+    finally:
+        os.utime(module, (stat.st_atime, stat.st_mtime))
+    assert "rule fit_model:" in out  # imports the closed-circuit stage
+    assert "rule audit_printed_coefficients:" not in out  # does not
+    assert "rule validate_raw_data:" not in out
+    assert "Nothing to be done" in _snakemake(d, "-n", cores=False).stdout

@@ -4,6 +4,7 @@
 
 rule analysis_efficiency:
     input:
+        code=package_code("analysis_efficiency.py"),
         curves=CURVES,
         crossover=CROSSOVER_MODEL,
     output:
@@ -28,6 +29,7 @@ rule analysis_efficiency:
 
 rule analysis_efficiency_validation:
     input:
+        code=package_code("analysis_efficiency_validation.py"),
         validated=VALIDATED,
         runs=raw_file("runs"),
         polarization=raw_file("polarization"),
@@ -56,6 +58,7 @@ rule analysis_efficiency_validation:
 
 rule analysis_mechanism:
     input:
+        code=package_code("analysis_mechanism.py"),
         bench=BENCH_PARAMETERS,
         regular=strategy_results(["regular"]),
         adaptive=strategy_results(["adaptive"]),
@@ -88,6 +91,7 @@ rule analysis_mechanism:
 
 rule analysis_response:
     input:
+        code=package_code("analysis_response.py"),
         validated=VALIDATED,
         steps=raw_file("steps"),
         step_response=raw_file("step_response"),
@@ -120,6 +124,7 @@ rule analysis_response:
 # the strategy stage, so it runs only where both do.
 rule strategy_overview:
     input:
+        code=package_code("strategy_overview.py"),
         curves=CURVES,
         plant=PLANT_CHECK,
         efficiency=EFFICIENCY_TABLE,

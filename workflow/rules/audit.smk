@@ -2,6 +2,9 @@
 
 
 rule audit_printed_coefficients:
+    input:
+        published=PUBLISHED_SET,
+        code=package_code("audit_printed_coefficients.py"),
     output:
         paper_points=AUDIT_PAPER_POINTS,
         reachability=AUDIT_REACHABILITY,

@@ -16,6 +16,8 @@ BENCH_FILES = [
 
 
 rule bench_calibrate:
+    input:
+        code=package_code("bench_calibrate.py"),
     output:
         parameters=f"{BENCH_DIR}/calibrated.yaml",
         report=f"{BENCH_DIR}/calibration.json",
@@ -35,6 +37,7 @@ rule bench_calibrate:
 rule bench_paper_comparison:
     input:
         BENCH_PARAMETERS,
+        code=package_code("bench_paper_comparison.py"),
     output:
         table=f"{BENCH_DIR}/paper_comparison.csv",
         figure=f"{BENCH_DIR}/paper_comparison.png",
@@ -52,6 +55,7 @@ rule bench_paper_comparison:
 
 rule bench_campaign:
     input:
+        code=package_code("bench_campaign.py"),
         # the bench parameter YAML (configured name or path, or the shipped calibrated set)
         parameters=BENCH_PARAMETERS,
     output:
@@ -68,6 +72,7 @@ rule bench_campaign:
 
 rule bench_compare:
     input:
+        code=package_code("bench_compare.py"),
         shipped=[f"data/raw/{name}" for name in BENCH_FILES],
         regenerated=[f"{BENCH_RAW}/{name}" for name in BENCH_FILES],
     output:

@@ -9,6 +9,8 @@ from dmfcflow.bench.parameters import bench_parameter_file
 from snakemake.exceptions import WorkflowError
 
 from dmfcflow.config import check_config
+from dmfcflow.model.parameters import parameter_set_file
+from dmfcflow.sources import package_sources
 from dmfcflow.data import availability
 
 check_config(config, files=workflow.configfiles)
@@ -148,6 +150,17 @@ BENCH_PARAMETERS = local(str(bench_parameter_file(config["bench"].get("parameter
 # Files that ship with the workflow (notebooks, schemas), resolved from this file's own
 # location, so that the workflow also runs as another workflow's `module`.
 WORKFLOW_DIR = Path(workflow.current_basedir.get_path_or_uri(secret_free=True)).parent
+
+
+# The file of the "published" coefficient set (config model.published_set): an input of
+# the rules that read it, so editing that YAML reruns them.
+PUBLISHED_SET = local(str(parameter_set_file(config["model"]["published_set"])))
+
+
+def package_code(script):
+    """The package files a script runs (dmfcflow.sources), as the job's declared code
+    inputs: editing one reruns exactly the jobs whose scripts import it."""
+    return [local(path) for path in package_sources(WORKFLOW_DIR / "scripts" / script)]
 
 
 def workflow_file(relative):

@@ -14,6 +14,7 @@ wildcard_constraints:
 
 rule fit_uncertainty:
     input:
+        code=package_code("fit_uncertainty.py"),
         compensated=COMPENSATED,
         fitted=FIT_COEFFICIENTS,
         residuals=FIT_RESIDUALS,
@@ -39,6 +40,7 @@ rule fit_uncertainty:
 rule deployment_schedule:
     input:
         unpack(uncertainty_inputs),
+        code=package_code("deployment_schedule.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         strategies=strategy_files,
     output:
@@ -67,6 +69,7 @@ rule deployment_schedule:
 
 rule deployment_dynamics:
     input:
+        code=package_code("deployment_dynamics.py"),
         schedules=lambda w: schedule_files(COMPARED, scenario=w.scenario),
         bench=BENCH_PARAMETERS,
         crossover=CROSSOVER_MODEL,
@@ -99,6 +102,7 @@ rule deployment_dynamics:
 rule deployment_lifetime:
     input:
         unpack(uncertainty_inputs),
+        code=package_code("deployment_lifetime.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         strategies=lambda w: strategy_files(w, COMPARED),
         degradation=DEGRADATION_SUMMARY,
@@ -140,6 +144,7 @@ rule deployment_lifetime:
 
 rule deployment_select:
     input:
+        code=package_code("deployment_select.py"),
         metrics=lambda w: expand(
             f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
             scenario=w.scenario,

@@ -6,8 +6,10 @@
 
 rule fit_model:
     input:
-        # optional: without it the resistance sub-model is the published k5-k7
         **optional_raw_file("hfr"),
+        published=PUBLISHED_SET,
+        code=package_code("fit_model.py"),
+        # optional: without it the resistance sub-model is the published k5-k7
         validated=VALIDATED,
         compensated=COMPENSATED,
     output:
@@ -65,6 +67,7 @@ rule fit_model:
 
 rule fit_bench_comparison:
     input:
+        code=package_code("fit_bench_comparison.py"),
         bench=BENCH_PARAMETERS,
         coefficients=rules.fit_model.output.coefficients,
     output:
@@ -85,6 +88,7 @@ rule fit_bench_comparison:
 
 rule fit_crossover:
     input:
+        code=package_code("fit_crossover.py"),
         validated=VALIDATED,
         compensated=COMPENSATED,
         cell=raw_file("cell", "yaml"),
@@ -107,7 +111,6 @@ rule fit_crossover:
 
 rule select_coefficients:
     input:
-        # the fit's table only when it is the active set (model.coefficients: fitted)
         unpack(
             lambda wildcards: (
                 {"fitted": rules.fit_model.output.coefficients}
@@ -115,6 +118,9 @@ rule select_coefficients:
                 else {}
             )
         ),
+        published=PUBLISHED_SET,
+        code=package_code("fit_select_coefficients.py"),
+        # the fit's table only when it is the active set (model.coefficients: fitted)
     output:
         ACTIVE_COEFFICIENTS,
     log:

@@ -2,6 +2,7 @@
 # and the comparison of both objectives with the paper's efficiency claims (Sec. 4.2, Fig. 9).
 rule strategy_front:
     input:
+        code=package_code("strategy_front.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=CROSSOVER_MODEL,
         strategies=lambda w: expand(
@@ -37,6 +38,7 @@ rule strategy_front:
 
 rule analysis_objectives:
     input:
+        code=package_code("analysis_objectives.py"),
         adaptive=expand(FRONT_ADAPTIVE, scenario=SCENARIOS),
         marks=expand(FRONT_MARKS, scenario=SCENARIOS),
     output:

@@ -22,6 +22,7 @@ if runs_stage("compensation"):
 
 rule preprocess_degradation:
     input:
+        code=package_code("preprocess_degradation.py"),
         # the bench's truth file, when the data came from the bench (comparison only)
         truth=bench_truth_file,
         validated=VALIDATED,

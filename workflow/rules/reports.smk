@@ -6,10 +6,11 @@
 
 rule scenario_summary:
     input:
-        # each only where the data allow its stage (common.smk STAGE_PLAN)
         **if_stage("plant", {"plant": PLANT_CHECK, "mechanism": MECHANISM_TABLE}),
         **if_stage("efficiency", {"efficiency": EFFICIENCY_SUMMARY}),
         **if_stage("selection", {"selection": SELECTION}),
+        code=package_code("reports_scenario_summary.py"),
+        # each only where the data allow its stage (common.smk STAGE_PLAN)
         strategies=strategy_results(),
         certification=CERTIFICATION,
     output:
@@ -27,8 +28,6 @@ rule scenario_summary:
 
 rule summary:
     input:
-        # each only where the data allow its stage (common.smk STAGE_PLAN); the bench
-        # parameters are hashed into summary.json (which bench the plant checks ran on)
         **if_stage("crossover", {"crossover": CROSSOVER_MODEL}),
         **if_stage(
             "main_effects",
@@ -40,6 +39,9 @@ rule summary:
         **if_stage("response", {"response": RESPONSE_TABLE}),
         **if_stage("plant", {"bench": BENCH_PARAMETERS}),
         **if_stage("efficiency", {"efficiency_claims": EFFICIENCY_CLAIMS}),
+        code=package_code("reports_summary.py"),
+        # each only where the data allow its stage (common.smk STAGE_PLAN); the bench
+        # parameters are hashed into summary.json (which bench the plant checks ran on)
         audit=AUDIT_REACHABILITY,
         paper_points=AUDIT_PAPER_POINTS,
         validated=VALIDATED,

@@ -4,6 +4,7 @@
 
 rule sensitivity_main_effects:
     input:
+        code=package_code("sensitivity_main_effects.py"),
         curves=COMPENSATED,
     output:
         responses=SENSITIVITY_RESPONSES,
@@ -35,6 +36,7 @@ rule sensitivity_main_effects:
 
 rule sensitivity_model:
     input:
+        code=package_code("sensitivity_model.py"),
         coefficients=ACTIVE_COEFFICIENTS,
     output:
         sweeps=SENSITIVITY_SWEEPS,
@@ -61,6 +63,7 @@ rule sensitivity_model:
 
 rule sensitivity_paper_comparison:
     input:
+        code=package_code("sensitivity_paper_comparison.py"),
         response_table=rules.sensitivity_main_effects.output.response_table,
         model_summary=rules.sensitivity_model.output.summary,
     output:

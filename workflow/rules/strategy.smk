@@ -6,8 +6,9 @@
 
 rule strategy_solve:
     input:
-        # the ensemble and mismatch of the robust band (none for a manual margin_pct)
         unpack(uncertainty_inputs),
+        code=package_code("strategy_solve.py"),
+        # the ensemble and mismatch of the robust band (none for a manual margin_pct)
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=lambda w: objective_inputs(w),
     output:
@@ -40,6 +41,7 @@ rule strategy_solve:
 rule strategy_certify:
     input:
         unpack(uncertainty_inputs),
+        code=package_code("strategy_certify.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=lambda w: objective_inputs(w),
         regular=lambda w: expand(
@@ -75,6 +77,7 @@ rule strategy_certify:
 
 rule strategy_curves:
     input:
+        code=package_code("strategy_curves.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         strategies=lambda w: expand(
             f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
@@ -118,6 +121,7 @@ rule strategy_curves:
 
 rule strategy_plant_check:
     input:
+        code=package_code("strategy_plant.py"),
         bench=BENCH_PARAMETERS,
         coefficients=ACTIVE_COEFFICIENTS,
         strategies=lambda w: expand(
@@ -146,11 +150,12 @@ rule strategy_plant_check:
 
 rule strategy_summary:
     input:
-        # the plant checks, when a plant is configured for the data set
         **if_stage(
             "plant",
             {"plant": expand(f"{STRATEGY_DIR}/plant_check.csv", scenario=SCENARIOS)},
         ),
+        code=package_code("strategy_summary.py"),
+        # the plant checks, when a plant is configured for the data set
         strategies=expand(
             STRATEGY_RESULT,
             scenario=SCENARIOS,

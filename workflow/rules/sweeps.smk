@@ -3,6 +3,7 @@
 # own scenario list as a param, so editing a sweep reruns only the chunks that changed.
 rule sweep_chunk:
     input:
+        code=package_code("sweep_chunk.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=CROSSOVER_MODEL,
     output:
@@ -22,6 +23,7 @@ rule sweep_chunk:
 
 rule sweep_map:
     input:
+        code=package_code("sweep_map.py"),
         chunks=sweep_chunks,
     output:
         table=SWEEP_MAP,

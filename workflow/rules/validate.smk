@@ -6,6 +6,7 @@
 rule validate_raw_data:
     input:
         raw_files(),
+        code=package_code("validate_raw.py"),
     output:
         VALIDATED,
     log:

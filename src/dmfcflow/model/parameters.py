@@ -175,6 +175,16 @@ def shipped_parameter_sets() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
+def parameter_set_file(name_or_path: str | Path) -> Path:
+    """The file a parameter set comes from: a YAML/CSV path as given, or the shipped
+    file of a set's name (so a workflow can declare it as an input)."""
+    path = Path(name_or_path)
+    if path.suffix.lower() in (".csv", ".yaml", ".yml"):
+        return path
+    shipped = Path(str(resources.files("dmfcflow") / "model" / "parameter_sets"))
+    return shipped / f"{name_or_path}.yaml"
+
+
 def load_parameter_set(name_or_path: str | Path) -> ModelParameters:
     """A shipped set by name (``"yang_printed"``) or a YAML/CSV file by path.
 
