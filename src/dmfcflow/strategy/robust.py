@@ -131,13 +131,15 @@ def finish(
         )
         fields["within_band"] = strategy.status == "ok" and in_band
         fields["confidence"] = unc.confidence
-        if robust and strategy.status == "infeasible":
+        at = strategy.infeasible_at_j_A_cm2
+        if robust and strategy.status == "infeasible" and at is not None:
+            # the band fails at a current density (not, e.g., an unsupported objective)
             fields["status"] = "infeasible_at_confidence"
             best = strategy.search.get("best_deviation_at_infeasible_pct")
             fields["message"] = (
                 f"the +-{strategy.scenario.band_pct:g} % band cannot be held at confidence "
                 f"{unc.confidence:g} (ensemble quantile + {1e3 * unc.mismatch_V:.1f} mV "
-                f"mismatch) beyond j = {strategy.infeasible_at_j_A_cm2:.6g} A/cm2"
+                f"mismatch) beyond j = {at:.6g} A/cm2"
                 + (f"; best achievable band deviation there {best:.2f} %" if best else "")
             )
         elif not robust:
