@@ -24,7 +24,7 @@ definitions:
     description: One strategy solved by one algorithm.
     required: [status, n_adjustments, sections, deviation_pct, plant_deviation_pct, mean_efficiency_pct]
     properties:
-      status: {type: string, enum: [ok, infeasible]}
+      status: {type: string, enum: [ok, infeasible, infeasible_at_confidence]}
       message: {type: string}
       within_band: {type: boolean}
       n_adjustments: {type: [integer, "null"], minimum: 0}
