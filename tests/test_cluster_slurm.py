@@ -31,7 +31,8 @@ PROFILE = Path("profiles/slurm/config.yaml")
 CLUSTER = ROOT / "tests" / "cluster"
 ACCOUNT, PARTITION = "dmfcflow", "debug"  # what slurm_up.sh registers
 # The audit needs no input and runs next to the model; the strategy table next to the reports.
-UNGROUPED = {"all", "audit_printed_coefficients", "strategy_summary"}
+# every requirement-map chunk is its own cluster job; the map gathers them
+UNGROUPED = {"all", "audit_printed_coefficients", "strategy_summary", "sweep_chunk", "sweep_map"}
 # The shipped study through SLURM may take at most this many times the local -c2 run
 # (issue: 648 s against 144 s before grouping and status-check timing).
 MAX_OVERHEAD = float(os.environ.get("DMFCFLOW_CLUSTER_MAX_OVERHEAD", "2.0"))

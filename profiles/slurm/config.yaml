@@ -54,11 +54,14 @@ set-resources:
 #   model:    validation, compensation, fit, crossover, coefficient selection (one chain);
 #   checks:   sensitivity study, step response, efficiency validation (after the fit);
 #   scenario: one scenario's solves, certification, curves, plant check and mechanism;
-#   report:   one scenario's efficiency, summary and report;
+#   report:   one scenario's efficiency, front, schedules, load cycles, lifetime, summary
+#             and report;
 #   aggregate: the campaign summary and report, at the end.
 # A sweep of N scenarios becomes 2 N cluster jobs that run in parallel. Two jobs stay on
 # their own: the audit of the printed coefficients needs nothing and runs next to the model
-# group; the strategy table runs once the solves are done, next to the scenario reports.
+# group; the strategy table runs once the solves are done, next to the scenario reports;
+# every requirement-map chunk (sweep_chunk) is a cluster job of its own, and sweep_map
+# gathers them.
 groups:
   validate_raw_data: model
   preprocess_degradation: model
@@ -66,6 +69,7 @@ groups:
   fit_crossover: model
   fit_bench_comparison: model
   select_coefficients: model
+  fit_uncertainty: model
   analysis_response: checks
   analysis_efficiency_validation: checks
   sensitivity_main_effects: checks
@@ -79,9 +83,15 @@ groups:
   analysis_efficiency: report
   scenario_summary: report
   strategy_overview: report
+  strategy_front: report
+  deployment_schedule: report
+  deployment_dynamics: report
+  deployment_lifetime: report
+  deployment_select: report
   render_scenario_report: report
   summary: aggregate
   render_campaign_report: aggregate
+  analysis_objectives: aggregate
 
 # How many disconnected parts of the DAG one group job may hold: the three independent
 # checks in one job; scenarios stay one per job.
