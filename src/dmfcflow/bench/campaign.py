@@ -164,25 +164,14 @@ def _child_rngs(seed: int, n: int):
     return [np.random.default_rng(s) for s in np.random.SeedSequence([seed, 2]).spawn(n)]
 
 
-def generate_tables(
-    settings: CampaignSettings | None = None,
-    params: BenchParameters | None = None,
-    dyn: DynamicsParameters | None = None,
-) -> dict:
-    """All campaign tables as DataFrames (and cell/truth documents), nothing written."""
-    settings = CampaignSettings() if settings is None else settings
-    settings.check()
-    p = _params(params)
-    dyn = DynamicsParameters() if dyn is None else dyn
-    rng_V, rng_co2, rng_hfr, rng_step = _child_rngs(settings.seed, 4)
-    plan = run_plan(settings)
-
+def _polarization_runs(settings, p, plan, rng_V, rng_co2):
+    """Every run's polarization points in campaign order; the runs' start times and the
+    campaign's end (h)."""
     n_grid = int(np.floor(settings.j_max_A_cm2 / settings.j_step_A_cm2 + 1e-9)) + 1
     j_grid = np.round(np.arange(n_grid) * settings.j_step_A_cm2, 10)
     X = plan[list(FACTORS)].to_numpy(dtype=float)
     sol = solve(j_grid, X[:, 0, None], X[:, 1, None], X[:, 2, None], X[:, 3, None], p)
     dwell_h = settings.dwell_s / 3600.0
-
     runs, points = [], []
     t_now = 0.0
     for r in range(len(plan)):
@@ -214,12 +203,11 @@ def generate_tables(
         )
         runs.append(round(start_h, 5))
         t_now = start_h + settings.conditioning_h + n * dwell_h
-    runs_df = plan.assign(start_h=runs)[
-        ["run_id", "purpose", "seq", "start_h", *FACTORS]
-    ].reset_index(drop=True)
-    pol = pd.concat(points, ignore_index=True)
+    return runs, pd.concat(points, ignore_index=True), t_now
 
-    # high-frequency resistance: first `hfr_repeats` runs at each design temperature
+
+def _hfr_readings(settings, p, runs_df, rng_hfr) -> pd.DataFrame:
+    """High-frequency resistance: the first ``hfr_repeats`` runs at each design T."""
     hfr_rows = []
     for T in DESIGN_LEVELS["T_K"]:
         at_T = runs_df[np.isclose(runs_df["T_K"], T)].sort_values("seq").head(settings.hfr_repeats)
@@ -232,9 +220,11 @@ def generate_tables(
     )
     hfr["asr_ohm_cm2"] = hfr["asr_ohm_cm2"].round(4)
     hfr["t_h"] = hfr["t_h"].round(5)
-    hfr = hfr.reset_index(drop=True)
+    return hfr.reset_index(drop=True)
 
-    # step experiments at fixed current (after the polarization campaign)
+
+def _step_experiments(settings, p, dyn, t_now, rng_step):
+    """The step experiments at fixed current, after the polarization campaign."""
     n_s = int(round(settings.step_duration_s * settings.step_sample_rate_Hz)) + 1
     t_s = np.round(np.arange(n_s) / settings.step_sample_rate_Hz, 6)
     step_rows, resp = [], []
@@ -253,20 +243,35 @@ def generate_tables(
             row[f"{key}_before"] = before[key]
             row[f"{key}_after"] = after[key]
         step_rows.append(row)
-    steps = pd.DataFrame(step_rows)
-    step_resp = pd.concat(resp, ignore_index=True)
+    return pd.DataFrame(step_rows), pd.concat(resp, ignore_index=True)
 
-    total_h = t_now
-    cell = cell_document(p, settings)
-    truth = truth_document(p, settings, dyn, total_h, runs_df, pol)
+
+def generate_tables(
+    settings: CampaignSettings | None = None,
+    params: BenchParameters | None = None,
+    dyn: DynamicsParameters | None = None,
+) -> dict:
+    """All campaign tables as DataFrames (and cell/truth documents), nothing written."""
+    settings = CampaignSettings() if settings is None else settings
+    settings.check()
+    p = _params(params)
+    dyn = DynamicsParameters() if dyn is None else dyn
+    rng_V, rng_co2, rng_hfr, rng_step = _child_rngs(settings.seed, 4)
+    plan = run_plan(settings)
+    runs, pol, t_now = _polarization_runs(settings, p, plan, rng_V, rng_co2)
+    runs_df = plan.assign(start_h=runs)[
+        ["run_id", "purpose", "seq", "start_h", *FACTORS]
+    ].reset_index(drop=True)
+    hfr = _hfr_readings(settings, p, runs_df, rng_hfr)
+    steps, step_resp = _step_experiments(settings, p, dyn, t_now, rng_step)
     return {
         "runs": runs_df,
         "polarization": pol,
         "hfr": hfr,
         "steps": steps,
         "step_response": step_resp,
-        "cell": cell,
-        "bench_truth": truth,
+        "cell": cell_document(p, settings),
+        "bench_truth": truth_document(p, settings, dyn, t_now, runs_df, pol),
     }
 
 
