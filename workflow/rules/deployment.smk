@@ -51,7 +51,7 @@ rule deployment_schedule:
         figure=report(
             f"{SCHEDULE_DIR}/schedule.png",
             caption="../report/deployment_schedule.rst",
-            category="08 Deployment",
+            category="11 Deployment",
             subcategory="{scenario}",
         ),
     log:
@@ -81,7 +81,7 @@ rule deployment_dynamics:
         figure=report(
             f"{DYNAMICS_DIR}/{{profile}}.png",
             caption="../report/deployment_dynamics.rst",
-            category="08 Deployment",
+            category="11 Deployment",
             subcategory="{scenario}",
         ),
     log:
@@ -112,7 +112,7 @@ rule deployment_lifetime:
         figure=report(
             f"{LIFETIME_DIR}/lifetime.png",
             caption="../report/deployment_lifetime.rst",
-            category="08 Deployment",
+            category="11 Deployment",
             subcategory="{scenario}",
         ),
     log:

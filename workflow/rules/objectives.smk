@@ -15,7 +15,7 @@ rule strategy_front:
         figure=report(
             FRONT_FIGURE,
             caption="../report/strategy_front.rst",
-            category="6 Strategies",
+            category="06 Strategies",
             subcategory="{scenario}",
         ),
     log:
@@ -55,8 +55,12 @@ rule analysis_objectives:
         "../scripts/analysis_objectives.py"
 
 
-STAGE_TARGETS["objectives"] = [
-    *expand(FRONT_FIGURE, scenario=SCENARIOS),
-    EFFICIENCY_OBJECTIVES,
-    EFFICIENCY_CLAIMS,
-]
+# Only where the data give a crossover model (co2_ppm): efficiency needs it.
+STAGE_TARGETS["objectives"] = if_stage(
+    "efficiency",
+    [
+        *expand(FRONT_FIGURE, scenario=SCENARIOS),
+        EFFICIENCY_OBJECTIVES,
+        EFFICIENCY_CLAIMS,
+    ],
+)

@@ -31,7 +31,7 @@ rule sweep_map:
         figure=report(
             SWEEP_MAP_FIGURE,
             caption="../report/sweep_map.rst",
-            category="9 Requirement maps",
+            category="07 Requirement maps",
             subcategory="{sweep}",
         ),
     log:
@@ -42,4 +42,5 @@ rule sweep_map:
         "../scripts/sweep_map.py"
 
 
-STAGE_TARGETS["sweeps"] = expand(SWEEP_MAP, sweep=list(SWEEPS))
+# Only where the data give a crossover model (co2_ppm): the maps report efficiencies.
+STAGE_TARGETS["sweeps"] = if_stage("efficiency", expand(SWEEP_MAP, sweep=list(SWEEPS)))
