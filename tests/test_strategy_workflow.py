@@ -112,6 +112,8 @@ def workdir(tmp_path_factory):
         shutil.copy(f, d / "workflow/report")
     shutil.copytree(ROOT / "workflow/envs", d / "workflow/envs")
     shutil.copytree(ROOT / "workflow/schemas", d / "workflow/schemas")
+    # the raw folder: common.smk checks it and plans the stages from it at parse time
+    shutil.copytree(ROOT / "data", d / "data")
     (d / "config").mkdir()
     config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     config["optimisation"].update(
