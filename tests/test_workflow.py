@@ -43,6 +43,12 @@ def run_dirs(run):
     return d, sum(seconds.values())
 
 
+def _configured_scenarios() -> list[str]:
+    import yaml
+
+    return list(yaml.safe_load((ROOT / "config" / "config.yaml").read_text())["scenarios"])
+
+
 def _artifacts(root: Path) -> dict[str, bytes]:
     out = {}
     for path in sorted((root / "results").rglob("*")):
@@ -80,12 +86,7 @@ def test_reports_executed_without_errors(run_dirs):
     first, _ = run_dirs
     reports = sorted((first / "results/reports").glob("*.ipynb"))
     names = {p.stem for p in reports}
-    assert names == {
-        "campaign",
-        "scenario_paper_baseline",
-        "scenario_tight_band",
-        "scenario_wide_range",
-    }
+    assert names == {"campaign", *(f"scenario_{name}" for name in _configured_scenarios())}
     for path in reports:
         nb = nbformat.read(path, as_version=4)
         errors = [
@@ -105,7 +106,7 @@ def test_summary_matches_its_schema_and_artifacts(run_dirs):
     first, _ = run_dirs
     summary = json.loads((first / "results/summary.json").read_text())
     check_summary(summary, ROOT / "workflow/schemas/summary.schema.yaml")
-    assert set(summary["scenarios"]) == {"paper_baseline", "tight_band", "wide_range"}
+    assert set(summary["scenarios"]) == set(_configured_scenarios())
     regular = json.loads((first / "results/strategy/paper_baseline/regular_GA.json").read_text())
     entry = summary["scenarios"]["paper_baseline"]["strategies"]["regular"]["GA"]
     assert entry["deviation_pct"]["max"] == pytest.approx(regular["deviation_pct"]["max"])
@@ -203,6 +204,7 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
     rules = {line.split()[0] for line in stats.splitlines()[3:] if line.strip()}
     aggregates = {
         "audit_printed_coefficients",
+        "analysis_objectives",
         "strategy_summary",
         "summary",
         "render_campaign_report",
@@ -214,6 +216,11 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
         "strategy_curves",
         "strategy_plant_check",
         "strategy_overview",
+        "strategy_front",
+        "deployment_schedule",
+        "deployment_dynamics",
+        "deployment_lifetime",
+        "deployment_select",
         "analysis_efficiency",
         "analysis_mechanism",
         "scenario_summary",
@@ -278,18 +285,20 @@ def test_workflow_runs_as_a_module_of_another_workflow(run, tmp_path, prefix):
 
 
 def test_editing_package_code_reruns_exactly_the_jobs_that_import_it(run):
-    """A package module is a declared input of the jobs whose scripts import it."""
+    """A package module is a declared input of the jobs whose scripts import it: an edit
+    of its content (Snakemake ignores a bare touch of an unchanged file) reruns them."""
     import os
 
     from dmfcflow.sources import package_root
 
     d, _ = run
     module = package_root() / "identification" / "varpro.py"
-    stat = module.stat()
+    original, stat = module.read_bytes(), module.stat()
     try:
-        os.utime(module, (stat.st_atime, time.time() + 60))
+        module.write_bytes(original + b"\n# an edit of the closed-circuit stage\n")
         out = _snakemake(d, "-n", cores=False).stdout
     finally:
+        module.write_bytes(original)
         os.utime(module, (stat.st_atime, stat.st_mtime))
     assert "rule fit_model:" in out  # imports the closed-circuit stage
     assert "rule audit_printed_coefficients:" not in out  # does not

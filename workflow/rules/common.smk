@@ -272,10 +272,15 @@ def manual_margin(scenario):
     return config["scenarios"][scenario].get("margin_pct", 0.0) > 0
 
 
+# The bootstrap refits the model, so the robust strategies need the fitted set (and the
+# validation runs for the mismatch); with model.coefficients: published they are nominal.
+ROBUST = runs_stage("uncertainty") and config["model"]["coefficients"] == "fitted"
+
+
 def uncertainty_inputs(w):
     if manual_margin(w.scenario):
         return {}
-    if not runs_stage("uncertainty"):
+    if not ROBUST:
         return {}
     return {"ensemble": FIT_ENSEMBLE, "mismatch": FIT_MISMATCH}
 

@@ -178,7 +178,7 @@ rule deployment_select:
 # validation runs (mismatch); the load cycles a plant (the bench) and the crossover model;
 # the lifetime the degradation rate; the selection all three.
 STAGE_TARGETS["deployment"] = [
-    *if_stage("uncertainty", [FIT_COEFFICIENT_INTERVALS]),
+    *([FIT_COEFFICIENT_INTERVALS] if ROBUST else []),
     *expand(f"{SCHEDULE_DIR}/schedule.png", scenario=SCENARIOS),
     *if_stage(
         "load_cycles",
