@@ -197,6 +197,31 @@ def _take(s: SegmentProperties, i):
 _CHUNK = 512
 
 
+def _newton_in_chunks(jreq, n_in, nO2_in, n_air, Q, A_s, N, s, tol, max_iter):
+    """:func:`_newton` over chunks of ``_CHUNK`` requests (bounded memory)."""
+    parts = [
+        _newton(
+            jreq[a : a + _CHUNK],
+            n_in[a : a + _CHUNK],
+            nO2_in[a : a + _CHUNK],
+            n_air[a : a + _CHUNK],
+            Q[a : a + _CHUNK],
+            A_s,
+            N,
+            _subset(s, slice(a, a + _CHUNK)),
+            tol,
+            max_iter,
+        )
+        for a in range(0, jreq.shape[0], _CHUNK)
+    ]
+    return (
+        np.concatenate([q[0] for q in parts]),
+        np.concatenate([q[1] for q in parts]),
+        np.concatenate([q[2] for q in parts]),
+        max(q[3] for q in parts),
+    )
+
+
 def _newton(jreq, n_in, nO2_in, n_air, Q, A_s, N, s: SegmentProperties, tol, max_iter):
     """Newton solve of the equipotential channel for (P,) requests; chunked, active set.
 
@@ -205,27 +230,7 @@ def _newton(jreq, n_in, nO2_in, n_air, Q, A_s, N, s: SegmentProperties, tol, max
     """
     P = jreq.shape[0]
     if P > _CHUNK:
-        parts = [
-            _newton(
-                jreq[a : a + _CHUNK],
-                n_in[a : a + _CHUNK],
-                nO2_in[a : a + _CHUNK],
-                n_air[a : a + _CHUNK],
-                Q[a : a + _CHUNK],
-                A_s,
-                N,
-                _subset(s, slice(a, a + _CHUNK)),
-                tol,
-                max_iter,
-            )
-            for a in range(0, P, _CHUNK)
-        ]
-        return (
-            np.concatenate([q[0] for q in parts]),
-            np.concatenate([q[1] for q in parts]),
-            np.concatenate([q[2] for q in parts]),
-            max(q[3] for q in parts),
-        )
+        return _newton_in_chunks(jreq, n_in, nO2_in, n_air, Q, A_s, N, s, tol, max_iter)
     # initial guess: currents proportional to the local limits of a uniform draw
     jl = np.broadcast_to(jreq, (P, N)).copy()
     n, _, _, _ = _methanol_profile(jl, n_in, Q, A_s, s)
@@ -299,6 +304,50 @@ def _newton(jreq, n_in, nO2_in, n_air, Q, A_s, N, s: SegmentProperties, tol, max
     return jl, V, reversed_, n_done
 
 
+def _flat_requests(j_A_cm2, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, degradation_h):
+    """Broadcast shape and the flattened, checked requests ``(shape, T, C, FM, FA, j, deg)``."""
+    arrays = np.broadcast_arrays(
+        *(np.asarray(a, dtype=float) for a in (T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2))
+    )
+    arrays = [np.asarray(a, dtype=float) for a in arrays]
+    deg = np.broadcast_to(np.asarray(degradation_h, dtype=float), arrays[0].shape)
+    shape = arrays[0].shape
+    T, C, FM, FA, j = (a.reshape(-1) for a in arrays)
+    deg = deg.reshape(-1)
+    _check_inputs(T, C, FM, FA, j)
+    if np.any(~np.isfinite(deg) | (deg < 0)):
+        raise BenchInputError("degradation_h must be >= 0 operating hours")
+    return shape, T, C, FM, FA, j, deg
+
+
+def _final_state(jl, n_in, nO2_in, n_air, Q, A_s, s, p):
+    """The consistent channel state and balances from the converged local currents:
+    channel and interface methanol, O2 fraction, crossed and consumed methanol (mol/s),
+    crossover flux (mol/(s cm2)), exhaust CO2 (ppm) and the methanol leaving (mol/s)."""
+    n, n_out, _, _ = _methanol_profile(jl, n_in, Q, A_s, s)
+    c_ch = n / Q
+    x_ch = (nO2_in - 1.5 * (n_in - n)) / n_air
+    c_cl = interface_concentration(jl, c_ch, s)
+    n_x = crossover_flux(jl, c_cl, s)
+    crossed = A_s * n_x.sum(axis=1)
+    consumed = A_s * (jl / SIX_F).sum(axis=1)
+    N_cross = crossed / p.active_area_cm2
+    o2_used = 1.5 * (n_in[:, 0] - n_out)
+    gas_out = n_air[:, 0] - o2_used + crossed
+    co2 = 1e6 * crossed / gas_out
+    return c_ch, x_ch, c_cl, crossed, consumed, N_cross, co2, n_out
+
+
+def _mark_deep(deep, limited, V, profiles, totals):
+    """Mark the requests beyond the usable limit (``deep``) as limited: NaN voltage, NaN
+    profiles (in place) and NaN totals."""
+    limited = limited.copy()
+    limited[np.flatnonzero(~limited)[deep]] = True
+    for arr in profiles:
+        arr[deep] = np.nan
+    return limited, np.where(deep, np.nan, V), tuple(np.where(deep, np.nan, a) for a in totals)
+
+
 def solve(
     j_A_cm2,
     T_K,
@@ -319,17 +368,9 @@ def solve(
     (profiles an extra trailing axis of length ``n_segments``).
     """
     p = _params(params)
-    arrays = np.broadcast_arrays(
-        *(np.asarray(a, dtype=float) for a in (T_K, C_M_mol_L, F_M_ccm, F_A_sccm, j_A_cm2))
+    shape, T, C, FM, FA, j, deg = _flat_requests(
+        j_A_cm2, T_K, C_M_mol_L, F_M_ccm, F_A_sccm, degradation_h
     )
-    arrays = [np.asarray(a, dtype=float) for a in arrays]
-    deg = np.broadcast_to(np.asarray(degradation_h, dtype=float), arrays[0].shape)
-    shape = arrays[0].shape
-    T, C, FM, FA, j = (a.reshape(-1) for a in arrays)
-    deg = deg.reshape(-1)
-    _check_inputs(T, C, FM, FA, j)
-    if np.any(~np.isfinite(deg) | (deg < 0)):
-        raise BenchInputError("degradation_h must be >= 0 operating hours")
     N = p.n_segments
     A_s = p.active_area_cm2 / N
     s = segment_properties(T[:, None], FM[:, None], FA[:, None], p, j[:, None])
@@ -361,28 +402,14 @@ def solve(
 
     jl, V, reversed_, n_done = _newton(jreq, n_in, nO2_in, n_air, Q, A_s, N, s, tol, max_iter)
 
-    # final, consistent channel state and balances from the converged local currents
-    n, n_out, _, _ = _methanol_profile(jl, n_in, Q, A_s, s)
-    c_ch = n / Q
-    x_ch = (nO2_in - 1.5 * (n_in - n)) / n_air
-    c_cl = interface_concentration(jl, c_ch, s)
-    n_x = crossover_flux(jl, c_cl, s)
-    crossed = A_s * n_x.sum(axis=1)
-    consumed = A_s * (jl / SIX_F).sum(axis=1)
-    N_cross = crossed / p.active_area_cm2
-    o2_used = 1.5 * (n_in[:, 0] - n_out)
-    gas_out = n_air[:, 0] - o2_used + crossed
-    co2 = 1e6 * crossed / gas_out
+    c_ch, x_ch, c_cl, crossed, consumed, N_cross, co2, n_out = _final_state(
+        jl, n_in, nO2_in, n_air, Q, A_s, s, p
+    )
     # a request that needs the cell below V_REVERSAL_V is beyond its usable limit
     deep = reversed_ | (V < V_REVERSAL_V)
     if np.any(deep):
-        limited = limited.copy()
-        limited[np.flatnonzero(~limited)[deep]] = True
-        V = np.where(deep, np.nan, V)
-        for arr in (jl, c_ch, c_cl, x_ch):
-            arr[deep] = np.nan
-        N_cross, co2, n_out, consumed, crossed = (
-            np.where(deep, np.nan, a) for a in (N_cross, co2, n_out, consumed, crossed)
+        limited, V, (N_cross, co2, n_out, consumed, crossed) = _mark_deep(
+            deep, limited, V, (jl, c_ch, c_cl, x_ch), (N_cross, co2, n_out, consumed, crossed)
         )
     V = V - p.degradation_rate_V_h * deg[keep]
 
