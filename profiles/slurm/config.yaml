@@ -53,8 +53,8 @@ set-resources:
 # checks and in Snakemake's start-up inside the cluster job. Instead (one core each):
 #   model:    validation, compensation, fit, crossover, coefficient selection (one chain);
 #   checks:   sensitivity study, step response, efficiency validation (after the fit);
-#   scenario: one scenario's solves, certification, curves, plant check and mechanism;
-#   report:   one scenario's efficiency, front, schedules, load cycles, lifetime, summary
+#   scenario: one scenario's solves, certification, curves, front, plant check and mechanism;
+#   report:   one scenario's efficiency, schedules, load cycles, lifetime, summary
 #             and report;
 #   aggregate: the campaign summary and report, at the end.
 # A sweep of N scenarios becomes 2 N cluster jobs that run in parallel. Two jobs stay on
@@ -83,7 +83,7 @@ groups:
   analysis_efficiency: report
   scenario_summary: report
   strategy_overview: report
-  strategy_front: report
+  strategy_front: scenario
   deployment_schedule: report
   deployment_dynamics: report
   deployment_lifetime: report
