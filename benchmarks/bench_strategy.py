@@ -45,7 +45,7 @@ def _job(args):
     p, _ = coefficients(coeff_path)
     scenario = Scenario.from_mapping(name, spec)
     b = DecisionBounds.from_mapping(bounds)
-    weights = dict(w1=opt["w1"], w2=opt["w2"]) if kind == "adaptive" else {}
+    weights = dict(w1=opt["w1"], w2=opt["w2"]) if kind != "regular" else {}
     t0 = time.perf_counter()
     res = solve_strategy(
         kind,
