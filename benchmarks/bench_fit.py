@@ -38,17 +38,22 @@ from dmfcflow.data.rawdata import load_raw
 from dmfcflow.model.parameters import load_parameter_set
 
 
-def measure(raw_dir: str, config: dict) -> dict:
-    deg, fit_cfg, model = config["degradation"], config["fit"], config["model"]
-    raw = load_raw(raw_dir)
-    t0, c0 = time.perf_counter(), time.process_time()
+def compensated(raw, deg: dict):
+    """The degradation fit and the compensated table, as rule preprocess_degradation makes them."""
     ids = degradation_run_ids(raw.runs)
     dfit = fit_degradation(
         curve_readings(raw.polarization, ids, deg["j_A_cm2"]),
         alpha=deg.get("alpha", 0.05),
         slope_model=deg.get("slope_model", "auto"),
     )
-    comp = compensate(raw.polarization, raw.runs, dfit, deg["reference_time_h"])
+    return dfit, compensate(raw.polarization, raw.runs, dfit, deg["reference_time_h"])
+
+
+def measure(raw_dir: str, config: dict) -> dict:
+    deg, fit_cfg, model = config["degradation"], config["fit"], config["model"]
+    raw = load_raw(raw_dir)
+    t0, c0 = time.perf_counter(), time.process_time()
+    dfit, comp = compensated(raw, deg)
     t1, c1 = time.perf_counter(), time.process_time()
     published = load_parameter_set(model["published_set"])
     train = comp[comp["purpose"].isin(fit_cfg["train_purposes"])].reset_index(drop=True)
@@ -123,13 +128,7 @@ def measure_dense(raw_dir: str, config: dict, rows: int) -> dict:
         t0 = time.perf_counter()
         raw = load_raw(dense)
         t1 = time.perf_counter()
-        ids = degradation_run_ids(raw.runs)
-        dfit = fit_degradation(
-            curve_readings(raw.polarization, ids, deg["j_A_cm2"]),
-            alpha=deg.get("alpha", 0.05),
-            slope_model=deg.get("slope_model", "auto"),
-        )
-        comp = compensate(raw.polarization, raw.runs, dfit, deg["reference_time_h"])
+        _, comp = compensated(raw, deg)
         t2 = time.perf_counter()
         result = idf.identify(
             comp,
