@@ -61,3 +61,22 @@ def test_every_script_rule_declares_its_package_code():
             if script:
                 name = block.split(":", 1)[0]
                 assert f'code=package_code("{script.group(1)}")' in block, (path.name, name)
+
+
+def test_a_notebook_depends_on_the_imports_of_its_code_cells(tmp_path):
+    import nbformat
+
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = [
+        nbformat.v4.new_markdown_cell("import dmfcflow.strategy  # prose, not code"),
+        nbformat.v4.new_code_cell("%matplotlib inline\nfrom dmfcflow.errors import DmfcflowError"),
+        nbformat.v4.new_code_cell("!ls\nimport dmfcflow.model.quantities"),
+    ]
+    path = tmp_path / "report.ipynb"
+    nbformat.write(notebook, path)
+    assert _relative(package_sources(path)) == {
+        "__init__.py",
+        "errors.py",
+        "model/__init__.py",
+        "model/quantities.py",
+    }

@@ -9,6 +9,7 @@ are read with :mod:`ast`, nothing is imported.
 from __future__ import annotations
 
 import ast
+import json
 from functools import cache
 from importlib.util import find_spec
 from pathlib import Path
@@ -21,10 +22,26 @@ def package_root() -> Path:
     return Path(find_spec(PACKAGE).origin).parent
 
 
+def _code(path: Path) -> str:
+    """The Python source of a script, or of a notebook's code cells (IPython magics and
+    shell escapes, lines starting with ``%`` or ``!``, left out)."""
+    if path.suffix != ".ipynb":
+        return path.read_text()
+    cells = json.loads(path.read_text())["cells"]
+    lines = [
+        line
+        for cell in cells
+        if cell["cell_type"] == "code"
+        for line in "".join(cell["source"]).splitlines()
+        if not line.lstrip().startswith(("%", "!"))
+    ]
+    return "\n".join(lines)
+
+
 def _imports(path: Path) -> set[str]:
     """Absolute names the file imports, with ``from a import b`` also giving ``a.b``."""
     names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+    for node in ast.walk(ast.parse(_code(path), str(path))):
         if isinstance(node, ast.Import):
             names |= {alias.name for alias in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
@@ -62,5 +79,6 @@ def _closure(path: Path) -> frozenset[Path]:
 
 
 def package_sources(script: str | Path) -> list[str]:
-    """Sorted paths of every package file ``script`` runs when it is executed."""
+    """Sorted paths of every package file ``script`` (a ``.py`` script or an ``.ipynb``
+    notebook) runs when it is executed."""
     return sorted(str(p) for p in _closure(Path(script).resolve()))

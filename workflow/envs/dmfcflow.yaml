@@ -1,21 +1,28 @@
-# Runtime environment of every rule (used with `snakemake --sdm conda`).
-# The dmfcflow package itself is installed from this repository (see README).
+# Runtime environment of every rule, used with `snakemake --sdm conda` (untested where
+# conda is not available; see README, "Software environments").
+#
+# The libraries are pinned to the versions the tests run with (installed from PyPI by
+# `pip install -e ".[test]"`; tests/test_envs.py checks every pin against pyproject.toml
+# and against the test environment). dmfcflow's own code is not installed here: a
+# script job finds the package the Snakefile imported on the search path Snakemake hands
+# it, and the report jobs get it through PYTHONPATH (common.smk, PACKAGE_PATH), so a job
+# always runs the package files that its rule declares as code inputs.
 channels:
   - conda-forge
   - nodefaults
 dependencies:
   - python=3.11
   - pip
-  - numpy>=1.26
-  - scipy>=1.11
-  - pandas>=2.2
-  - matplotlib-base>=3.8
-  - statsmodels>=0.14
-  - pymoo>=0.6.1
-  - papermill>=2.6
-  - ipykernel>=6.29
-  - nbconvert>=7.16
-  - pyyaml>=6.0
-  - jsonschema>=4.20
   - pip:
-      - -e ../..
+      - numpy==2.4.6
+      - scipy==1.17.1
+      - pandas==3.1.2
+      - matplotlib==3.11.2
+      - statsmodels==0.15.0
+      - pymoo==0.6.2
+      - papermill==2.7.0
+      - ipykernel==7.4.0
+      - nbconvert==7.18.0
+      - nbformat==5.11.1
+      - pyyaml==6.0.3
+      - jsonschema==4.26.0

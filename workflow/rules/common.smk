@@ -10,7 +10,7 @@ from snakemake.exceptions import WorkflowError
 
 from dmfcflow.config import check_config
 from dmfcflow.model.parameters import parameter_set_file
-from dmfcflow.sources import package_sources
+from dmfcflow.sources import package_root, package_sources
 from dmfcflow.data import availability
 
 check_config(config, files=workflow.configfiles)
@@ -158,9 +158,18 @@ PUBLISHED_SET = local(str(parameter_set_file(config["model"]["published_set"])))
 
 
 def package_code(script):
-    """The package files a script runs (dmfcflow.sources), as the job's declared code
-    inputs: editing one reruns exactly the jobs whose scripts import it."""
-    return [local(path) for path in package_sources(WORKFLOW_DIR / "scripts" / script)]
+    """The package files a script (or a notebook, "notebooks/x.ipynb") runs
+    (dmfcflow.sources), as the job's declared code inputs: editing one reruns exactly
+    the jobs whose scripts import it."""
+    folder = "." if script.endswith(".ipynb") else "scripts"
+    return [local(path) for path in package_sources(WORKFLOW_DIR / folder / script)]
+
+
+# The folder holding the dmfcflow package the Snakefile imported. Script jobs find it on
+# the search path Snakemake hands them; the report jobs (papermill kernels) get it as
+# PYTHONPATH, which Snakemake clears under --sdm conda (workflow/envs/dmfcflow.yaml does
+# not install dmfcflow), so every job runs the files its rule declares as code.
+PACKAGE_PATH = str(package_root().parent)
 
 
 def workflow_file(relative):
@@ -252,14 +261,14 @@ OPTIONAL_REPORT_INPUTS = {
 
 
 def papermill_parameters(wildcards, input):
-    """`-p NAME PATH` for every named input but the notebook: a report notebook reads
+    """`-p NAME PATH` for every named input but the notebook and its code: a report notebook reads
     exactly its rule's declared inputs, each passed as a papermill parameter; `-p NAME ''`
     for each of its OPTIONAL_REPORT_INPUTS the rule lacks (its stage is skipped)."""
     names = set(input.keys())
     given = [
         f"-p {name} {shlex.quote(str(path))}"
         for name, path in input.items()
-        if name != "notebook"
+        if name not in ("notebook", "code")
     ]
     optional = OPTIONAL_REPORT_INPUTS[Path(input.notebook).name]
     return " ".join(given + [f"-p {n} ''" for n in optional if n not in names])

@@ -82,6 +82,7 @@ rule render_scenario_report:
             },
         ),
         notebook=workflow_file("notebooks/scenario.ipynb"),
+        code=package_code("notebooks/scenario.ipynb"),
         summary=SCENARIO_SUMMARY,
         certification=CERTIFICATION,
         strategies_figure=STRATEGIES_FIGURE,
@@ -97,8 +98,10 @@ rule render_scenario_report:
         kernel=config["reports"]["kernel"],
         paths=papermill_parameters,
         report_dir=lambda wildcards, output: str(Path(output.html).parent),
+        package_path=PACKAGE_PATH,
     shell:
-        "(papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
+        "(PYTHONPATH={params.package_path:q}"
+        " papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
         " -r scenario {wildcards.scenario:q} {params.paths} --cwd . --no-progress-bar"
         " && jupyter nbconvert --to html --no-input {output.notebook:q}"
         " --output-dir {params.report_dir:q}) > {log:q} 2>&1"
@@ -129,6 +132,7 @@ rule render_campaign_report:
             {"step_response": RESPONSE_TABLE, "step_response_figure": RESPONSE_FIGURE},
         ),
         notebook=workflow_file("notebooks/campaign.ipynb"),
+        code=package_code("notebooks/campaign.ipynb"),
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
         paper_points=AUDIT_PAPER_POINTS,
@@ -149,8 +153,10 @@ rule render_campaign_report:
         kernel=config["reports"]["kernel"],
         paths=papermill_parameters,
         report_dir=lambda wildcards, output: str(Path(output.html).parent),
+        package_path=PACKAGE_PATH,
     shell:
-        "(papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
+        "(PYTHONPATH={params.package_path:q}"
+        " papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
         " {params.paths} --cwd . --no-progress-bar"
         " && jupyter nbconvert --to html --no-input {output.notebook:q}"
         " --output-dir {params.report_dir:q}) > {log:q} 2>&1"
