@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 from conftest import ROOT, copy_repo
 from conftest import snakemake as _snakemake
 from test_notebooks import notebook_parameters
@@ -227,6 +228,33 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
         "render_scenario_report",
     }
     assert rules == aggregates | per_scenario
+
+
+def test_editing_one_load_profile_reruns_only_the_load_cycles_and_what_reads_them(
+    run_dirs, tmp_path
+):
+    first, _ = run_dirs
+    text = (first / "config/config.yaml").read_text()
+    old = "pulses: {kind: pulses, dt_s: 2.0, duration_s: 3600.0, mean_dwell_s: 300.0, seed: 7}"
+    assert old in text
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(text.replace(old, old.replace("seed: 7", "seed: 8")))
+    out = _snakemake(first, "-n", "--configfile", str(edited)).stdout
+    stats = out[out.index("Job stats") :].split("total")[0]
+    counts = {
+        line.split()[0]: int(line.split()[1]) for line in stats.splitlines()[3:] if line.strip()
+    }
+    scenarios = len(yaml.safe_load(text)["scenarios"])
+    # every scenario plays every profile; the solves, schedules and lifetimes stay
+    assert counts == {
+        "deployment_dynamics": scenarios,
+        "deployment_select": scenarios,
+        "scenario_summary": scenarios,
+        "render_scenario_report": scenarios,
+        "summary": 1,
+        "render_campaign_report": 1,
+        "all": 1,
+    }
 
 
 # One job per stage (validation, degradation, fit, strategy, analysis); only these run,
