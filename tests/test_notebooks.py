@@ -121,6 +121,8 @@ def test_notebook_reads_exactly_its_rules_inputs(notebook, rules):
     inputs = dict(rule.input.items())
     # resolved from the workflow's own folder (so it also runs as a module)
     assert inputs.pop("notebook") == str(rules["_repo"] / "workflow/notebooks" / notebook)
+    # the package files the notebook imports are the job's code, not parameters
+    inputs.pop("code", None)
     params = notebook_parameters(ROOT / "workflow/notebooks" / notebook)
     path_params = {k: v for k, v in params.items() if _looks_like_path(str(v))}
     assert set(path_params) == set(inputs), (

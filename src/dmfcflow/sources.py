@@ -38,7 +38,8 @@ def _code(path: Path) -> str:
     return "\n".join(lines)
 
 
-def _imports(path: Path) -> set[str]:
+@cache
+def _imports(path: Path) -> frozenset[str]:
     """Absolute names the file imports, with ``from a import b`` also giving ``a.b``."""
     names: set[str] = set()
     for node in ast.walk(ast.parse(_code(path), str(path))):
@@ -47,9 +48,10 @@ def _imports(path: Path) -> set[str]:
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names.add(node.module)
             names |= {f"{node.module}.{alias.name}" for alias in node.names}
-    return {n for n in names if n == PACKAGE or n.startswith(PACKAGE + ".")}
+    return frozenset(n for n in names if n == PACKAGE or n.startswith(PACKAGE + "."))
 
 
+@cache
 def _module_file(name: str) -> Path | None:
     """The file of package module ``name``; None when ``name`` is not a module."""
     path = package_root().joinpath(*name.split(".")[1:])

@@ -11,36 +11,27 @@ See :mod:`dmfcflow.bench.cell` (through-plane model, with equations and referenc
 :mod:`dmfcflow.bench.calibration` and :mod:`dmfcflow.bench.campaign`.
 """
 
-from dmfcflow.bench.channel import (
-    BenchInputError,
-    BenchSolution,
-    SteadyState,
-    limiting_current_density,
-    polarization_curve,
-    segment_positions,
-    simulate,
-    solve,
-)
-from dmfcflow.bench.parameters import (
-    BenchParameterError,
-    BenchParameters,
-    available_parameter_sets,
-    bench_parameter_file,
-    load_bench_parameters,
-)
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "BenchInputError",
-    "BenchParameterError",
-    "BenchParameters",
-    "BenchSolution",
-    "SteadyState",
-    "available_parameter_sets",
-    "bench_parameter_file",
-    "limiting_current_density",
-    "load_bench_parameters",
-    "polarization_curve",
-    "segment_positions",
-    "simulate",
-    "solve",
-]
+from dmfcflow._lazy import lazy_package
+
+if TYPE_CHECKING:
+    from dmfcflow.bench.channel import (
+        BenchInputError,
+        BenchSolution,
+        SteadyState,
+        limiting_current_density,
+        polarization_curve,
+        segment_positions,
+        simulate,
+        solve,
+    )
+    from dmfcflow.bench.parameters import (
+        BenchParameterError,
+        BenchParameters,
+        available_parameter_sets,
+        bench_parameter_file,
+        load_bench_parameters,
+    )
+
+__getattr__, __dir__, __all__ = lazy_package(__name__, __file__)

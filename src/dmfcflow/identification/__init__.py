@@ -12,52 +12,31 @@ the virtual bench; imported from its module, so the fit does not load the bench)
 :mod:`~.pipeline` (:func:`identify`, the whole stage).
 """
 
-from dmfcflow.identification.box import box_check
-from dmfcflow.identification.figures import plot_parity, plot_runs, plot_validation
-from dmfcflow.identification.pipeline import fit_summary, identify
-from dmfcflow.identification.result import (
-    UNITS,
-    ConvergenceError,
-    FitResult,
-    IdentificationError,
-    IdentificationResult,
-    StageResult,
-    coefficient_table,
-)
-from dmfcflow.identification.stages import fit_open_circuit, fit_resistance, fit_staged
-from dmfcflow.identification.validation import cross_validate, per_run_rmse, predict, rmse
-from dmfcflow.identification.varpro import (
-    LINEAR_NAMES,
-    NONLINEAR_BOUNDS,
-    NONLINEAR_NAMES,
-    from_k,
-    to_k,
-)
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "LINEAR_NAMES",
-    "NONLINEAR_BOUNDS",
-    "NONLINEAR_NAMES",
-    "UNITS",
-    "ConvergenceError",
-    "FitResult",
-    "IdentificationError",
-    "IdentificationResult",
-    "StageResult",
-    "box_check",
-    "coefficient_table",
-    "cross_validate",
-    "fit_open_circuit",
-    "fit_resistance",
-    "fit_staged",
-    "fit_summary",
-    "from_k",
-    "identify",
-    "per_run_rmse",
-    "plot_parity",
-    "plot_runs",
-    "plot_validation",
-    "predict",
-    "rmse",
-    "to_k",
-]
+from dmfcflow._lazy import lazy_package
+
+if TYPE_CHECKING:
+    from dmfcflow.identification.box import box_check
+    from dmfcflow.identification.figures import plot_parity, plot_runs, plot_validation
+    from dmfcflow.identification.pipeline import fit_summary, identify
+    from dmfcflow.identification.result import (
+        UNITS,
+        ConvergenceError,
+        FitResult,
+        IdentificationError,
+        IdentificationResult,
+        StageResult,
+        coefficient_table,
+    )
+    from dmfcflow.identification.stages import fit_open_circuit, fit_resistance, fit_staged
+    from dmfcflow.identification.validation import cross_validate, per_run_rmse, predict, rmse
+    from dmfcflow.identification.varpro import (
+        LINEAR_NAMES,
+        NONLINEAR_BOUNDS,
+        NONLINEAR_NAMES,
+        from_k,
+        to_k,
+    )
+
+__getattr__, __dir__, __all__ = lazy_package(__name__, __file__)

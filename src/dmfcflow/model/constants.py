@@ -1,19 +1,25 @@
 """Physical constants used by the analyses, each with its source.
 
-The exact SI constants come from ``scipy.constants`` (CODATA 2022; since the 2019 SI
-revision the Faraday constant, the gas constant and the ideal-gas molar volume are
-exact). Thermochemical data carry their own citation.
+Since the 2019 revision of the SI the Avogadro constant, the elementary charge and the
+Boltzmann constant are exact (BIPM, The International System of Units, 9th ed., 2019,
+Table 1), so the Faraday constant, the gas constant and the ideal-gas molar volume are
+exact products of them; they are computed here as CODATA 2022 (and ``scipy.constants``,
+which tests/test_constants.py compares them with) computes them, without importing
+scipy. Thermochemical data carry their own citation.
 """
 
 from __future__ import annotations
 
-import scipy.constants as _sc
+#: Defining constants of the SI (exact): N_A in 1/mol, e in C, k in J/K.
+AVOGADRO_1_MOL: float = 6.02214076e23
+ELEMENTARY_CHARGE_C: float = 1.602176634e-19
+BOLTZMANN_J_K: float = 1.380649e-23
 
-#: Faraday constant F, C/mol (CODATA 2022 via scipy.constants; exact).
-FARADAY_C_MOL: float = float(_sc.physical_constants["Faraday constant"][0])
+#: Faraday constant F = N_A e, C/mol (exact; 96485.33212... C/mol).
+FARADAY_C_MOL: float = AVOGADRO_1_MOL * ELEMENTARY_CHARGE_C
 
-#: Molar gas constant R, J/(mol K) (CODATA 2022 via scipy.constants; exact).
-GAS_CONSTANT_J_MOL_K: float = float(_sc.R)
+#: Molar gas constant R = N_A k, J/(mol K) (exact; 8.314462618... J/(mol K)).
+GAS_CONSTANT_J_MOL_K: float = AVOGADRO_1_MOL * BOLTZMANN_J_K
 
 #: Electrons released per methanol molecule oxidised (CH3OH + H2O -> CO2 + 6 H+ + 6 e-).
 ELECTRONS_PER_METHANOL: int = 6
@@ -23,10 +29,10 @@ ELECTRONS_PER_METHANOL: int = 6
 STP_TEMPERATURE_K: float = 273.15
 STP_PRESSURE_PA: float = 101325.0
 
-#: Molar volume of an ideal gas at 273.15 K and 101.325 kPa, cm3/mol
+#: Molar volume of an ideal gas at 273.15 K and 101.325 kPa, R T / p, cm3/mol
 #: (CODATA 2022 "molar volume of ideal gas (273.15 K, 101.325 kPa)" = 22.41396954 L/mol).
-STANDARD_MOLAR_VOLUME_CM3_MOL: float = float(
-    _sc.physical_constants["molar volume of ideal gas (273.15 K, 101.325 kPa)"][0] * 1e6
+STANDARD_MOLAR_VOLUME_CM3_MOL: float = (
+    GAS_CONSTANT_J_MOL_K * STP_TEMPERATURE_K / STP_PRESSURE_PA * 1e6
 )
 
 #: Standard enthalpy of combustion of liquid methanol (products CO2(g) + 2 H2O(l)),

@@ -12,50 +12,32 @@
 * :mod:`.curves`, :mod:`.plant`, :mod:`.figures` -- curves, bench check, figures
 """
 
-from dmfcflow.strategy.adaptive import solve_adaptive
-from dmfcflow.strategy.kinds import solve_strategy
-from dmfcflow.strategy.problems import (
-    DecisionBounds,
-    RegularProblem,
-    Scenario,
-    SectionProblem,
-    StrategyError,
-    model_voltage_fn,
-)
-from dmfcflow.strategy.reference import certify, reference_adaptive, reference_regular
-from dmfcflow.strategy.regular import solve_regular
-from dmfcflow.strategy.runner import ALGORITHM_NAMES, SolveResult, solve
-from dmfcflow.strategy.types import (
-    KINDS,
-    Deviation,
-    OperatingPoint,
-    Provenance,
-    Section,
-    Strategy,
-    StrategyFormatError,
-)
+from typing import TYPE_CHECKING
 
-__all__ = [
-    "ALGORITHM_NAMES",
-    "KINDS",
-    "DecisionBounds",
-    "Deviation",
-    "OperatingPoint",
-    "Provenance",
-    "RegularProblem",
-    "Scenario",
-    "Section",
-    "SectionProblem",
-    "SolveResult",
-    "Strategy",
-    "StrategyError",
-    "StrategyFormatError",
-    "certify",
-    "model_voltage_fn",
-    "reference_adaptive",
-    "reference_regular",
-    "solve",
-    "solve_adaptive",
-    "solve_regular",
-    "solve_strategy",
-]
+from dmfcflow._lazy import lazy_package
+
+if TYPE_CHECKING:
+    from dmfcflow.strategy.adaptive import solve_adaptive
+    from dmfcflow.strategy.kinds import solve_strategy
+    from dmfcflow.strategy.problems import (
+        DecisionBounds,
+        RegularProblem,
+        Scenario,
+        SectionProblem,
+        StrategyError,
+        model_voltage_fn,
+    )
+    from dmfcflow.strategy.reference import certify, reference_adaptive, reference_regular
+    from dmfcflow.strategy.regular import solve_regular
+    from dmfcflow.strategy.runner import ALGORITHM_NAMES, SolveResult, solve
+    from dmfcflow.strategy.types import (
+        KINDS,
+        Deviation,
+        OperatingPoint,
+        Provenance,
+        Section,
+        Strategy,
+        StrategyFormatError,
+    )
+
+__getattr__, __dir__, __all__ = lazy_package(__name__, __file__)
