@@ -253,8 +253,9 @@ deployment:
   compared: [regular, adaptive_nominal, adaptive, adaptive_flows]
   # Settling of a switch: time to this fraction of each actuator's change.
   settle_fraction: 0.9
-  # Recommended strategy: best metric (max or min) on the scenario's own profile.
-  selection: {metric: time_in_band_frac, goal: max}
+  # Recommended strategy: best metric (max or min) on the scenario's own profile, among
+  # the strategies that hold their band in the steady-state bench check.
+  selection: {metric: time_in_band_frac, goal: max, require_plant_within_band: true}
 
 # Lifetime under degradation: hours until each strategy leaves its band at the measured
 # degradation rate (and its confidence interval), and a re-planned strategy at that age.

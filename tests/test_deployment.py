@@ -262,6 +262,7 @@ def test_selection_rule_picks_the_most_time_in_band_then_fewer_switches():
             "p_time_in_band_frac": [0.5, 0.9, 0.9],
             "p_n_switches": [0, 6, 2],
             "plant_max_abs_pct": [25.0, 15.0, 16.0],
+            "plant_within_band": [False, True, True],
             "n_adjustments": [0, 2, 1],
             "max_switch_settling_s": [0.0, 550.0, 3.5],
             "lifetime_h": [0.0, 1.0, 1.0],
@@ -271,5 +272,36 @@ def test_selection_rule_picks_the_most_time_in_band_then_fewer_switches():
     out = select_strategy(table, "p", "time_in_band_frac", "max")
     assert out["recommended"] == {"strategy": "adaptive_flows", "algorithm": "GA"}
     assert "time_in_band_frac" in out["reason"] and out["value"] == 0.9
-    worst = select_strategy(table, "p", "time_in_band_frac", "min")
+    worst = select_strategy(table, "p", "time_in_band_frac", "min", False)
     assert worst["recommended"]["strategy"] == "regular"
+
+
+def test_selection_ranks_only_strategies_that_hold_their_band_on_the_bench():
+    from dmfcflow.analysis.deployment import select_strategy
+
+    table = pd.DataFrame(
+        {
+            "strategy": ["adaptive_nominal", "adaptive"],
+            "algorithm": ["PSO", "PSO"],
+            "p_time_in_band_frac": [0.96, 0.90],
+            "p_n_switches": [2, 6],
+            "plant_max_abs_pct": [21.8, 15.1],
+            "plant_within_band": [False, True],
+            "n_adjustments": [1, 3],
+            "max_switch_settling_s": [66.0, 553.0],
+            "lifetime_h": [0.0, 0.0],
+            "lifetime_nominal_h": [0.0, 80.0],
+        }
+    )
+    out = select_strategy(table, "p", "time_in_band_frac", "max")
+    assert out["recommended"] == {"strategy": "adaptive", "algorithm": "PSO"}
+    assert [r["strategy"] for r in out["ranking"]] == ["adaptive"]
+    assert out["reason"].startswith("1 of 2 compared strategies hold their band")
+    # off: the most time in band, although it leaves its band in steady state
+    off = select_strategy(table, "p", "time_in_band_frac", "max", False)
+    assert off["recommended"]["strategy"] == "adaptive_nominal"
+    # no plant check (a user's data set without a configured plant): all are ranked
+    unchecked = table.assign(plant_max_abs_pct=float("nan"), plant_within_band=False)
+    out = select_strategy(unchecked, "p", "time_in_band_frac", "max")
+    assert out["recommended"]["strategy"] == "adaptive_nominal"
+    assert out["reason"].startswith("no plant check ran")

@@ -753,7 +753,7 @@ properties:
       selection:
         type: object
         additionalProperties: false
-        default: {metric: time_in_band_frac, goal: max}
+        default: {metric: time_in_band_frac, goal: max, require_plant_within_band: true}
         description: Rule for the recommended strategy, on the scenario's own profile.
         properties:
           metric:
@@ -763,6 +763,12 @@ properties:
             default: time_in_band_frac
             description: Dynamic metric to rank by (ties broken by fewer switches).
           goal: {type: string, enum: [max, min], default: max, description: Maximise or minimise it.}
+          require_plant_within_band:
+            type: boolean
+            default: true
+            description: >-
+              Rank only the strategies that hold their band in the steady-state bench
+              check (all of them where none does, or where no plant is configured).
 
   lifetime:
     type: object

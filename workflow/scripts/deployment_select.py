@@ -23,7 +23,10 @@ def main(snakemake):
     )
     write_csv(table, snakemake.output.table)
     claim = paper()["response"]
-    selection = select_strategy(table, p.profile, p.selection["metric"], p.selection["goal"])
+    rule = p.selection
+    selection = select_strategy(
+        table, p.profile, rule["metric"], rule["goal"], rule["require_plant_within_band"]
+    )
     selection["paper_response"] = {
         "where": claim["where"],
         "paper_max_response_time_s": claim["max_response_time_s"],

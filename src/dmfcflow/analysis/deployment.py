@@ -83,21 +83,47 @@ def deployment_table(
     return pd.DataFrame(rows)
 
 
-def select_strategy(table: pd.DataFrame, profile: str, metric: str, goal: str) -> dict:
+def _eligible(table: pd.DataFrame, require_plant_within_band: bool) -> tuple[pd.DataFrame, str]:
+    """The strategies the selection ranks, and a sentence saying which and why."""
+    if not require_plant_within_band:
+        return table, "every compared strategy is ranked"
+    held = table[table["plant_within_band"].fillna(False).astype(bool)]
+    if len(held):
+        return held, (
+            f"{len(held)} of {len(table)} compared strategies hold their band in the "
+            "steady-state bench check; only those are ranked"
+        )
+    if table["plant_max_abs_pct"].notna().any():
+        return table, "no compared strategy holds its band on the bench; all are ranked"
+    return table, "no plant check ran for this data set; all compared strategies are ranked"
+
+
+def select_strategy(
+    table: pd.DataFrame,
+    profile: str,
+    metric: str,
+    goal: str,
+    require_plant_within_band: bool = True,
+) -> dict:
     """The recommended strategy: best ``metric`` on ``profile`` (ties: fewer switches,
-    then the longer lifetime), with the reason in words."""
+    then the longer lifetime) among the strategies that hold their band in the
+    steady-state bench check (all, where none does or with the requirement off), with
+    the reason in words."""
     col = f"{profile}_{metric}"
     if col not in table.columns:
         raise ValueError(f"deployment.selection: no metric {metric!r} for profile {profile!r}")
+    candidates, eligibility = _eligible(table, require_plant_within_band)
     sign = -1.0 if goal == "max" else 1.0
-    ranked = table.assign(
-        _key=sign * table[col], _sw=table[f"{profile}_n_switches"], _life=-table["lifetime_h"]
+    ranked = candidates.assign(
+        _key=sign * candidates[col],
+        _sw=candidates[f"{profile}_n_switches"],
+        _life=-candidates["lifetime_h"],
     ).sort_values(["_key", "_sw", "_life"], kind="mergesort")
     best = ranked.iloc[0]
     runner = ranked.iloc[1] if len(ranked) > 1 else None
     reason = (
-        f"{best['strategy']}_{best['algorithm']} has the {goal} {metric} on profile {profile} "
-        f"({best[col]:.4g}"
+        f"{eligibility}; {best['strategy']}_{best['algorithm']} has the {goal} {metric} on "
+        f"profile {profile} ({best[col]:.4g}"
         + (
             f" against {runner[col]:.4g} of the next, {runner['strategy']}_{runner['algorithm']}"
             if runner is not None
@@ -111,7 +137,12 @@ def select_strategy(table: pd.DataFrame, profile: str, metric: str, goal: str) -
     )
     return {
         "recommended": {"strategy": best["strategy"], "algorithm": best["algorithm"]},
-        "rule": {"profile": profile, "metric": metric, "goal": goal},
+        "rule": {
+            "profile": profile,
+            "metric": metric,
+            "goal": goal,
+            "require_plant_within_band": require_plant_within_band,
+        },
         "value": float(best[col]),
         "reason": reason,
         "ranking": [
