@@ -32,6 +32,7 @@ rule all:
 include: "workflow/rules/audit.smk"
 include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/validate.smk"
+include: "workflow/rules/results.smk"
 include: "workflow/rules/preprocess.smk"
 include: "workflow/rules/fit.smk"
 include: "workflow/rules/strategy.smk"

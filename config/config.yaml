@@ -3,6 +3,9 @@
 
 # Folder with the raw test runs (data contract: README "Raw data").
 raw_dir: data/raw
+# Folder of every result and log of this data set (README "Your own results folder"):
+# give your own data a folder of their own, e.g. results_mylab.
+results_dir: results
 
 # Decision bounds of the operating point (the paper's design levels). The paper's
 # Table 1 prints 186 sccm as the air upper bound, but no run and no optimum exceeds

@@ -94,10 +94,10 @@ def test_a_package_error_ends_the_job_cleanly(raw_dir, raw_edit, tmp_path, capfd
 
 def test_every_result_path_is_in_the_output_contract():
     common = (ROOT / "workflow/rules/common.smk").read_text()
-    paths = re.findall(r'^[A-Z_]+ = "(results/[^"]+)"', common, flags=re.M)
+    paths = re.findall(r'^[A-Z_]+ = result\("([^"]+)"\)', common, flags=re.M)
     assert len(paths) > 50
-    contract = (ROOT / "docs/output_contract.md").read_text()
-    missing = [p for p in paths if f"`{p}`" not in contract]
+    contract = (ROOT / "docs/output_contract.md").read_text()  # results_dir: results
+    missing = [p for p in paths if f"`results/{p}`" not in contract]
     assert not missing, f"docs/output_contract.md lacks {missing}"
     # ...and no rule or script spells a result path itself
     for path in [

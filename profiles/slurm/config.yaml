@@ -51,7 +51,8 @@ set-resources:
 
 # Grouping: a job of a few seconds would spend most of its time in the queue, in status
 # checks and in Snakemake's start-up inside the cluster job. Instead (one core each):
-#   model:    validation, compensation, fit, crossover, coefficient selection (one chain);
+#   model:    validation and the data-set stamp, compensation, fit, crossover, coefficient
+#             selection (one chain);
 #   checks:   sensitivity study, step response, efficiency validation (after the fit);
 #   scenario: one scenario's solves, certification, curves, front, plant check and mechanism;
 #   report:   one scenario's efficiency, schedules, load cycles, lifetime, summary
@@ -64,6 +65,7 @@ set-resources:
 # gathers them.
 groups:
   validate_raw_data: model
+  dataset_stamp: model
   preprocess_degradation: model
   fit_model: model
   fit_crossover: model

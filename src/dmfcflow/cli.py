@@ -7,6 +7,8 @@ Subcommands (``dmfcflow --help`` lists them):
   and exits 1 (writing nothing).
 - ``dmfcflow parameters [NAME_OR_PATH]``: list the shipped parameter sets, or print
   one set's values.
+- ``dmfcflow stale [--configfile PATH ...] [--results-dir DIR] [--remove]``: list (or
+  delete) the results of scenarios and sweeps no longer in the config.
 
 Adding a subcommand: write ``configure(parser)`` (adds arguments to an
 ``argparse.ArgumentParser``) and ``handler(args) -> int`` (the exit code), then add one
@@ -108,6 +110,60 @@ def _parameters(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+# --- dmfcflow stale -----------------------------------------------------------------
+
+
+def _configure_stale(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--configfile",
+        nargs="+",
+        default=["config/config.yaml"],
+        metavar="PATH",
+        help="the config file(s) of the run, later ones override (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--schema",
+        default="workflow/schemas/config.schema.yaml",
+        metavar="PATH",
+        help="the config schema whose defaults apply (default: %(default)s)",
+    )
+    parser.add_argument("--results-dir", help="override config results_dir")
+    parser.add_argument("--remove", action="store_true", help="delete what is listed")
+
+
+def _stale(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from snakemake.utils import update_config
+    from snakemake.utils import validate as apply_schema
+
+    from dmfcflow.data.readers import load_yaml
+    from dmfcflow.sweeps.grid import n_chunks
+    from dmfcflow.workspace import remove_paths, stale_paths
+
+    import yaml
+    from snakemake.exceptions import WorkflowError
+
+    config: dict = {}
+    try:
+        for path in args.configfile:
+            update_config(config, load_yaml(path) or {})
+        if Path(args.schema).is_file():
+            apply_schema(config, args.schema)  # fills in the defaults, as the Snakefile does
+    except (yaml.YAMLError, WorkflowError) as err:
+        raise ValueError(f"invalid configuration: {err}") from None
+    results_dir = args.results_dir or config.get("results_dir", "results")
+    sweeps = {name: n_chunks(name, spec) for name, spec in (config.get("sweeps") or {}).items()}
+    stale = stale_paths(results_dir, config.get("scenarios") or {}, sweeps)
+    for path in stale:
+        print(f"{'removed' if args.remove else 'stale'}\t{path}{'/' if path.is_dir() else ''}")
+    if args.remove:
+        remove_paths(stale)
+    if not stale:
+        print(f"nothing stale in {results_dir}/", file=sys.stderr)
+    return EXIT_OK
+
+
 SUBCOMMANDS: tuple[Subcommand, ...] = (
     Subcommand(
         "validate",
@@ -123,6 +179,16 @@ SUBCOMMANDS: tuple[Subcommand, ...] = (
         "list the shipped model parameter sets or print one",
         _configure_parameters,
         _parameters,
+    ),
+    Subcommand(
+        "stale",
+        "list or delete the results of scenarios and sweeps no longer configured",
+        _configure_stale,
+        _stale,
+        "Compare the scenario and sweep folders under results_dir (strategy/, analysis/, "
+        "dynamics/, schedule/, lifetime/, summary/, reports/, sweeps/ and their logs) with "
+        "the configured scenarios and sweeps; list the rest (and with --remove delete it). "
+        "Stage results and the configured scenarios are never touched.",
     ),
 )
 

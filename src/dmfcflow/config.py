@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 
 import yaml
 
@@ -21,6 +22,8 @@ from dmfcflow.model.quantities import OPERATING_POINT as FACTORS
 NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9_-]*")
 # Jupyter kernel names: ASCII letters, digits, '.', '_', '-' (jupyter_client's rule).
 KERNEL_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
+# results_dir: a relative path of plain names (none starts with '.', so no '..').
+RESULTS_DIR_PATTERN = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._-]*(/[A-Za-z0-9_][A-Za-z0-9._-]*)*")
 
 
 class ConfigError(DmfcflowError):
@@ -69,7 +72,24 @@ def _name_problems(config: dict) -> list[str]:
             f"reports.kernel: {kernel!r} is not a Jupyter kernel name (letters, digits, "
             "'.', '_', '-'; see `jupyter kernelspec list`)"
         )
-    return problems
+    return problems + _results_dir_problems(config)
+
+
+def _results_dir_problems(config: dict) -> list[str]:
+    """results_dir: a plain relative path, neither raw_dir nor inside or around it."""
+    results = str(config.get("results_dir", "results"))
+    if not RESULTS_DIR_PATTERN.fullmatch(results):
+        return [
+            f"results_dir: {results!r} must be a relative path of names made of letters, "
+            "digits, '.', '_', '-' (not starting with '.'; no '..', spaces or line breaks)"
+        ]
+    out, raw = Path(results).resolve(), Path(str(config.get("raw_dir", "data/raw"))).resolve()
+    if out == raw or raw.is_relative_to(out) or out.is_relative_to(raw):
+        return [
+            f"results_dir: {results!r} overlaps raw_dir {config.get('raw_dir')!r}; results "
+            "and raw data need separate folders"
+        ]
+    return []
 
 
 def _scenario_problems(scen: str, spec: dict) -> list[str]:

@@ -17,7 +17,7 @@ rule analysis_efficiency:
             subcategory="{scenario}",
         ),
     log:
-        "logs/analysis/efficiency_{scenario}.log",
+        logfile("analysis/{scenario}/efficiency.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -46,7 +46,7 @@ rule analysis_efficiency_validation:
             subcategory="validation runs",
         ),
     log:
-        "logs/analysis/efficiency_validation.log",
+        logfile("analysis/efficiency_validation.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -78,7 +78,7 @@ rule analysis_mechanism:
             subcategory="{scenario}",
         ),
     log:
-        "logs/analysis/mechanism_{scenario}.log",
+        logfile("analysis/{scenario}/mechanism.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -103,7 +103,7 @@ rule analysis_response:
             category="10 System response",
         ),
     log:
-        "logs/analysis/response.log",
+        logfile("analysis/response.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -136,7 +136,7 @@ rule strategy_overview:
             subcategory="{scenario}",
         ),
     log:
-        "logs/strategy/{scenario}/overview.log",
+        logfile("strategy/{scenario}/overview.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

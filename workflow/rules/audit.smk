@@ -15,7 +15,7 @@ rule audit_printed_coefficients:
             category="01 Audit",
         ),
     log:
-        "logs/audit/audit_printed_coefficients.log",
+        logfile("audit/audit_printed_coefficients.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

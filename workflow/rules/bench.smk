@@ -22,7 +22,7 @@ rule bench_calibrate:
         parameters=f"{BENCH_DIR}/calibrated.yaml",
         report=f"{BENCH_DIR}/calibration.json",
     log:
-        "logs/bench/bench_calibrate.log",
+        logfile("bench/bench_calibrate.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -43,7 +43,7 @@ rule bench_paper_comparison:
         figure=f"{BENCH_DIR}/paper_comparison.png",
         strategies=f"{BENCH_DIR}/paper_strategies.csv",
     log:
-        "logs/bench/bench_paper_comparison.log",
+        logfile("bench/bench_paper_comparison.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -61,7 +61,7 @@ rule bench_campaign:
     output:
         [f"{BENCH_RAW}/{name}" for name in BENCH_FILES],
     log:
-        "logs/bench/bench_campaign.log",
+        logfile("bench/bench_campaign.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -78,7 +78,7 @@ rule bench_compare:
     output:
         f"{BENCH_DIR}/regeneration.json",
     log:
-        "logs/bench/bench_compare.log",
+        logfile("bench/bench_compare.log"),
     conda:
         "../envs/dmfcflow.yaml"
     script:

@@ -12,6 +12,7 @@ from dmfcflow.config import check_config
 from dmfcflow.model.parameters import parameter_set_file
 from dmfcflow.sources import package_sources
 from dmfcflow.data import availability
+from dmfcflow import workspace
 
 check_config(config, files=workflow.configfiles)
 
@@ -44,103 +45,136 @@ ALGORITHMS = list(config["optimisation"]["algorithms"])
 STRATEGY_KINDS = ["regular", "adaptive"]
 
 # ---------------------------------------------------------------------------------------
-# Result paths, one constant per artifact (wildcards: {scenario}, {kind}, {algorithm})
+# Result paths, one constant per artifact (wildcards: {scenario}, {kind}, {algorithm}),
+# all under config results_dir (default "results"): a data set's results, logs and
+# benchmarks live in a folder of their own, stamped with the raw data they come from.
 # ---------------------------------------------------------------------------------------
+RESULTS_DIR = config["results_dir"]
+
+
+def result(name):
+    """Path of result artifact ``name`` (wildcards kept) under config results_dir."""
+    return f"{RESULTS_DIR}/{name}"
+
+
+def logfile(name):
+    """Path of a job's log or benchmark file ``name``, under ``<results_dir>/logs``."""
+    return result(f"logs/{name}")
+
+
+# The data-set stamp (rule dataset_stamp, results.smk): which raw data this folder holds.
+DATASET_STAMP = result("dataset.json")
 # Stage 1, audit of the printed coefficients
-AUDIT_PAPER_POINTS = "results/audit/paper_points.csv"
-AUDIT_REACHABILITY = "results/audit/reachability.json"
-AUDIT_ROUNDING = "results/audit/rounding_sensitivity.csv"
-AUDIT_FIGURE = "results/audit/audit.png"
+AUDIT_PAPER_POINTS = result("audit/paper_points.csv")
+AUDIT_REACHABILITY = result("audit/reachability.json")
+AUDIT_ROUNDING = result("audit/rounding_sensitivity.csv")
+AUDIT_FIGURE = result("audit/audit.png")
 # Stage 2, validation marker: every rule that reads raw data lists it as an input, so
 # nothing downstream runs on invalid data.
-VALIDATED = "results/validated/raw_data.json"
+VALIDATED = result("validated/raw_data.json")
 # Stage 3, degradation compensation
-DEGRADATION_FIT = "results/preprocess/degradation_fit.csv"
-DEGRADATION_SUMMARY = "results/preprocess/degradation_summary.json"
-COMPENSATED = "results/preprocess/polarization_compensated.csv"
-DEGRADATION_FIGURE = "results/preprocess/degradation.png"
+DEGRADATION_FIT = result("preprocess/degradation_fit.csv")
+DEGRADATION_SUMMARY = result("preprocess/degradation_summary.json")
+COMPENSATED = result("preprocess/polarization_compensated.csv")
+DEGRADATION_FIGURE = result("preprocess/degradation.png")
 # Stage 4, model fit, crossover sub-model and the active coefficient table (fitted or
 # published, per config) that every downstream stage uses
-FIT_COEFFICIENTS = "results/fit/coefficients.csv"
-FIT_SUMMARY = "results/fit/fit_summary.json"
-FIT_RESIDUALS = "results/fit/residuals.csv"
-FIT_PARITY_FIGURE = "results/fit/parity.png"
-FIT_RUNS_FIGURE = "results/fit/runs.png"
-FIT_VALIDATION_FIGURE = "results/fit/validation.png"
-CROSSOVER_MODEL = "results/fit/crossover.json"
-FIT_BENCH_COMPARISON = "results/fit/bench_comparison.json"
-FIT_BENCH_COMPARISON_GRID = "results/fit/bench_comparison.csv"
-CROSSOVER_FIGURE = "results/fit/crossover.png"
-ACTIVE_COEFFICIENTS = "results/model/coefficients.csv"
+FIT_COEFFICIENTS = result("fit/coefficients.csv")
+FIT_SUMMARY = result("fit/fit_summary.json")
+FIT_RESIDUALS = result("fit/residuals.csv")
+FIT_PARITY_FIGURE = result("fit/parity.png")
+FIT_RUNS_FIGURE = result("fit/runs.png")
+FIT_VALIDATION_FIGURE = result("fit/validation.png")
+CROSSOVER_MODEL = result("fit/crossover.json")
+FIT_BENCH_COMPARISON = result("fit/bench_comparison.json")
+FIT_BENCH_COMPARISON_GRID = result("fit/bench_comparison.csv")
+CROSSOVER_FIGURE = result("fit/crossover.png")
+ACTIVE_COEFFICIENTS = result("model/coefficients.csv")
 # Stage 5, sensitivity
-SENSITIVITY_RESPONSES = "results/sensitivity/responses.csv"
-SENSITIVITY_MAIN_EFFECTS = "results/sensitivity/main_effects.csv"
-SENSITIVITY_RESPONSE_TABLE = "results/sensitivity/response_table.csv"
-SENSITIVITY_ANOVA = "results/sensitivity/anova.csv"
-SENSITIVITY_LEVEL_SNAPS = "results/sensitivity/level_snaps.csv"
-SENSITIVITY_MISSING = "results/sensitivity/missing_responses.csv"
-SENSITIVITY_DESIGN = "results/sensitivity/design.json"
-SENSITIVITY_FIGURE = "results/sensitivity/main_effects.png"
-SENSITIVITY_SWEEPS = "results/sensitivity/model_sweeps.csv"
-SENSITIVITY_DERIVATIVES = "results/sensitivity/model_derivatives.csv"
-SENSITIVITY_SWEEP_SUMMARY = "results/sensitivity/model_sweep_summary.csv"
-SENSITIVITY_SWEEPS_FIGURE = "results/sensitivity/model_sweeps.png"
-SENSITIVITY_PAPER_COMPARISON = "results/sensitivity/paper_comparison.csv"
+SENSITIVITY_RESPONSES = result("sensitivity/responses.csv")
+SENSITIVITY_MAIN_EFFECTS = result("sensitivity/main_effects.csv")
+SENSITIVITY_RESPONSE_TABLE = result("sensitivity/response_table.csv")
+SENSITIVITY_ANOVA = result("sensitivity/anova.csv")
+SENSITIVITY_LEVEL_SNAPS = result("sensitivity/level_snaps.csv")
+SENSITIVITY_MISSING = result("sensitivity/missing_responses.csv")
+SENSITIVITY_DESIGN = result("sensitivity/design.json")
+SENSITIVITY_FIGURE = result("sensitivity/main_effects.png")
+SENSITIVITY_SWEEPS = result("sensitivity/model_sweeps.csv")
+SENSITIVITY_DERIVATIVES = result("sensitivity/model_derivatives.csv")
+SENSITIVITY_SWEEP_SUMMARY = result("sensitivity/model_sweep_summary.csv")
+SENSITIVITY_SWEEPS_FIGURE = result("sensitivity/model_sweeps.png")
+SENSITIVITY_PAPER_COMPARISON = result("sensitivity/paper_comparison.csv")
 # Stages 6-7, strategies per scenario
-STRATEGY_DIR = "results/strategy/{scenario}"
-STRATEGY_RESULT = "results/strategy/{scenario}/{kind}_{algorithm}.json"
-CERTIFICATION = "results/strategy/{scenario}/certification.json"
-CURVES = "results/strategy/{scenario}/curves.csv"
-STRATEGIES_FIGURE = "results/strategy/{scenario}/strategies.png"
-CONVERGENCE_FIGURE = "results/strategy/{scenario}/convergence.png"
-PLANT_CHECK = "results/strategy/{scenario}/plant_check.csv"
-POWER_FIGURE = "results/strategy/{scenario}/power.png"
-OVERVIEW_FIGURE = "results/strategy/{scenario}/overview.png"
-STRATEGY_SUMMARY = "results/strategy/summary.csv"
-SCENARIOS_FIGURE = "results/strategy/scenarios.png"
+STRATEGY_DIR = result("strategy/{scenario}")
+STRATEGY_RESULT = result("strategy/{scenario}/{kind}_{algorithm}.json")
+CERTIFICATION = result("strategy/{scenario}/certification.json")
+CURVES = result("strategy/{scenario}/curves.csv")
+STRATEGIES_FIGURE = result("strategy/{scenario}/strategies.png")
+CONVERGENCE_FIGURE = result("strategy/{scenario}/convergence.png")
+PLANT_CHECK = result("strategy/{scenario}/plant_check.csv")
+POWER_FIGURE = result("strategy/{scenario}/power.png")
+OVERVIEW_FIGURE = result("strategy/{scenario}/overview.png")
+STRATEGY_SUMMARY = result("strategy/summary.csv")
+SCENARIOS_FIGURE = result("strategy/scenarios.png")
 # From strategy to controller (deployment.smk, docs/deployment.md)
-FIT_ENSEMBLE = "results/fit/ensemble.csv"
-FIT_COEFFICIENT_INTERVALS = "results/fit/coefficient_intervals.csv"
-FIT_MISMATCH = "results/fit/mismatch.json"
-DYNAMICS_DIR = "results/dynamics/{scenario}"
-SCHEDULE_DIR = "results/schedule/{scenario}"
-LIFETIME_DIR = "results/lifetime/{scenario}"
-SELECTION = "results/dynamics/{scenario}/selection.json"
+FIT_ENSEMBLE = result("fit/ensemble.csv")
+FIT_COEFFICIENT_INTERVALS = result("fit/coefficient_intervals.csv")
+FIT_MISMATCH = result("fit/mismatch.json")
+DYNAMICS_DIR = result("dynamics/{scenario}")
+SCHEDULE_DIR = result("schedule/{scenario}")
+LIFETIME_DIR = result("lifetime/{scenario}")
+SELECTION = result("dynamics/{scenario}/selection.json")
 # The virtual bench's own artifacts (bench.smk; not part of `all`)
-BENCH_DIR = "results/bench"
+BENCH_DIR = result("bench")
 # trade-off fronts per scenario and the comparison of both objectives
-FRONT_REGULAR = "results/strategy/{scenario}/front_regular.csv"
-FRONT_ADAPTIVE = "results/strategy/{scenario}/front_adaptive.csv"
-FRONT_MARKS = "results/strategy/{scenario}/front_marks.csv"
-FRONT_FIGURE = "results/strategy/{scenario}/front.png"
-EFFICIENCY_OBJECTIVES = "results/analysis/efficiency_objectives.csv"
-EFFICIENCY_CLAIMS = "results/analysis/efficiency_claims.csv"
+FRONT_REGULAR = result("strategy/{scenario}/front_regular.csv")
+FRONT_ADAPTIVE = result("strategy/{scenario}/front_adaptive.csv")
+FRONT_MARKS = result("strategy/{scenario}/front_marks.csv")
+FRONT_FIGURE = result("strategy/{scenario}/front.png")
+EFFICIENCY_OBJECTIVES = result("analysis/efficiency_objectives.csv")
+EFFICIENCY_CLAIMS = result("analysis/efficiency_claims.csv")
 # requirement maps (config sweeps)
-SWEEP_CHUNK = "results/sweeps/{sweep}/chunk_{chunk}.csv"
-SWEEP_MAP = "results/sweeps/{sweep}/map.csv"
-SWEEP_MAP_SUMMARY = "results/sweeps/{sweep}/map.json"
-SWEEP_MAP_FIGURE = "results/sweeps/{sweep}/map.png"
+SWEEP_CHUNK = result("sweeps/{sweep}/chunk_{chunk}.csv")
+SWEEP_MAP = result("sweeps/{sweep}/map.csv")
+SWEEP_MAP_SUMMARY = result("sweeps/{sweep}/map.json")
+SWEEP_MAP_FIGURE = result("sweeps/{sweep}/map.png")
 # Stages 8-10, analyses
-EFFICIENCY_TABLE = "results/analysis/{scenario}/efficiency.csv"
-EFFICIENCY_SUMMARY = "results/analysis/{scenario}/efficiency_summary.json"
-EFFICIENCY_FIGURE = "results/analysis/{scenario}/efficiency.png"
-EFFICIENCY_VALIDATION_TABLE = "results/analysis/efficiency_validation.csv"
-EFFICIENCY_VALIDATION_SUMMARY = "results/analysis/efficiency_validation.json"
-EFFICIENCY_VALIDATION_FIGURE = "results/analysis/efficiency_validation.png"
-MECHANISM_TABLE = "results/analysis/{scenario}/mechanism.csv"
-MECHANISM_PROFILES = "results/analysis/{scenario}/mechanism_profiles.csv"
-MECHANISM_FIGURE = "results/analysis/{scenario}/mechanism.png"
-PROFILES_FIGURE = "results/analysis/{scenario}/profiles.png"
-RESPONSE_TABLE = "results/analysis/response.csv"
-RESPONSE_FIGURE = "results/analysis/response.png"
+EFFICIENCY_TABLE = result("analysis/{scenario}/efficiency.csv")
+EFFICIENCY_SUMMARY = result("analysis/{scenario}/efficiency_summary.json")
+EFFICIENCY_FIGURE = result("analysis/{scenario}/efficiency.png")
+EFFICIENCY_VALIDATION_TABLE = result("analysis/efficiency_validation.csv")
+EFFICIENCY_VALIDATION_SUMMARY = result("analysis/efficiency_validation.json")
+EFFICIENCY_VALIDATION_FIGURE = result("analysis/efficiency_validation.png")
+MECHANISM_TABLE = result("analysis/{scenario}/mechanism.csv")
+MECHANISM_PROFILES = result("analysis/{scenario}/mechanism_profiles.csv")
+MECHANISM_FIGURE = result("analysis/{scenario}/mechanism.png")
+PROFILES_FIGURE = result("analysis/{scenario}/profiles.png")
+RESPONSE_TABLE = result("analysis/response.csv")
+RESPONSE_FIGURE = result("analysis/response.png")
 # Stage 11, headline numbers and reports
-SCENARIO_SUMMARY = "results/summary/{scenario}.json"
-SUMMARY = "results/summary.json"
-PAPER_COMPARISON = "results/paper_comparison.csv"
-SCENARIO_REPORT_NOTEBOOK = "results/reports/scenario_{scenario}.ipynb"
-SCENARIO_REPORT = "results/reports/scenario_{scenario}.html"
-CAMPAIGN_REPORT_NOTEBOOK = "results/reports/campaign.ipynb"
-CAMPAIGN_REPORT = "results/reports/campaign.html"
+SCENARIO_SUMMARY = result("summary/{scenario}.json")
+SUMMARY = result("summary.json")
+PAPER_COMPARISON = result("paper_comparison.csv")
+SCENARIO_REPORT_NOTEBOOK = result("reports/scenario_{scenario}.ipynb")
+SCENARIO_REPORT = result("reports/scenario_{scenario}.html")
+CAMPAIGN_REPORT_NOTEBOOK = result("reports/campaign.ipynb")
+CAMPAIGN_REPORT = result("reports/campaign.html")
+
+
+# A results folder holds one data set: a run whose raw data differ from those the folder
+# was made from (its stamp, else its validation marker) stops here, naming the folder,
+# the raw_dir and the key to set (dmfcflow.workspace; README "Your own results folder").
+def on_disk(path):
+    """Where a result path lies from the working directory (a module's prefix applied)."""
+    return str(workflow.modifier.path_modifier.replace_prefix(path))
+
+
+try:
+    workspace.check_results_dir(
+        on_disk(RESULTS_DIR), RAW_DIR, on_disk(DATASET_STAMP), on_disk(VALIDATED)
+    )
+except workspace.MixedResultsError as err:
+    raise WorkflowError(str(err)) from None
 
 # The virtual bench's parameter file: the configured one (a shipped set's name or a path),
 # or the calibrated set shipped in the package. Rules that run the bench take it as an

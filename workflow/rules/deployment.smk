@@ -23,9 +23,9 @@ rule fit_uncertainty:
         intervals=FIT_COEFFICIENT_INTERVALS,
         mismatch=FIT_MISMATCH,
     log:
-        "logs/fit/fit_uncertainty.log",
+        logfile("fit/fit_uncertainty.log"),
     benchmark:
-        "logs/fit/fit_uncertainty.benchmark.tsv"
+        logfile("fit/fit_uncertainty.benchmark.tsv")
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -55,7 +55,7 @@ rule deployment_schedule:
             subcategory="{scenario}",
         ),
     log:
-        "logs/deployment/{scenario}/schedule.log",
+        logfile("deployment/{scenario}/schedule.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -85,7 +85,7 @@ rule deployment_dynamics:
             subcategory="{scenario}",
         ),
     log:
-        "logs/deployment/{scenario}/dynamics_{profile}.log",
+        logfile("deployment/{scenario}/dynamics_{profile}.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -116,7 +116,7 @@ rule deployment_lifetime:
             subcategory="{scenario}",
         ),
     log:
-        "logs/deployment/{scenario}/lifetime.log",
+        logfile("deployment/{scenario}/lifetime.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -163,7 +163,7 @@ rule deployment_select:
         selection=SELECTION,
         table=f"{DYNAMICS_DIR}/deployment.csv",
     log:
-        "logs/deployment/{scenario}/select.log",
+        logfile("deployment/{scenario}/select.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

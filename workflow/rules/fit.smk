@@ -38,9 +38,9 @@ rule fit_model:
             category="04 Model fit",
         ),
     log:
-        "logs/fit/fit_model.log",
+        logfile("fit/fit_model.log"),
     benchmark:
-        "logs/fit/fit_model.benchmark.tsv"
+        logfile("fit/fit_model.benchmark.tsv")
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -74,7 +74,7 @@ rule fit_bench_comparison:
         summary=FIT_BENCH_COMPARISON,
         grid=FIT_BENCH_COMPARISON_GRID,
     log:
-        "logs/fit/fit_bench_comparison.log",
+        logfile("fit/fit_bench_comparison.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -100,7 +100,7 @@ rule fit_crossover:
             category="04 Model fit",
         ),
     log:
-        "logs/fit/fit_crossover.log",
+        logfile("fit/fit_crossover.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -124,7 +124,7 @@ rule select_coefficients:
     output:
         ACTIVE_COEFFICIENTS,
     log:
-        "logs/fit/select_coefficients.log",
+        logfile("fit/select_coefficients.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

@@ -19,7 +19,7 @@ rule strategy_front:
             subcategory="{scenario}",
         ),
     log:
-        "logs/strategy/{scenario}/front.log",
+        logfile("strategy/{scenario}/front.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -45,7 +45,7 @@ rule analysis_objectives:
         table=EFFICIENCY_OBJECTIVES,
         claims=EFFICIENCY_CLAIMS,
     log:
-        "logs/analysis/efficiency_objectives.log",
+        logfile("analysis/efficiency_objectives.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

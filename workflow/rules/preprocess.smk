@@ -31,7 +31,7 @@ rule preprocess_degradation:
     output:
         **DEGRADATION_OUTPUTS,
     log:
-        "logs/preprocess/preprocess_degradation.log",
+        logfile("preprocess/preprocess_degradation.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

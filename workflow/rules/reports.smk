@@ -16,7 +16,7 @@ rule scenario_summary:
     output:
         SCENARIO_SUMMARY,
     log:
-        "logs/reports/scenario_summary_{scenario}.log",
+        logfile("reports/{scenario}/summary.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -55,7 +55,7 @@ rule summary:
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
     log:
-        "logs/reports/summary.log",
+        logfile("reports/summary.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -90,7 +90,7 @@ rule render_scenario_report:
         notebook=SCENARIO_REPORT_NOTEBOOK,
         html=SCENARIO_REPORT,
     log:
-        "logs/reports/scenario_{scenario}.log",
+        logfile("reports/{scenario}/report.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -142,7 +142,7 @@ rule render_campaign_report:
         notebook=CAMPAIGN_REPORT_NOTEBOOK,
         html=CAMPAIGN_REPORT,
     log:
-        "logs/reports/campaign.log",
+        logfile("reports/campaign.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

@@ -20,7 +20,7 @@ rule sensitivity_main_effects:
             category="05 Sensitivity",
         ),
     log:
-        "logs/sensitivity/sensitivity_main_effects.log",
+        logfile("sensitivity/sensitivity_main_effects.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -48,7 +48,7 @@ rule sensitivity_model:
             category="05 Sensitivity",
         ),
     log:
-        "logs/sensitivity/sensitivity_model.log",
+        logfile("sensitivity/sensitivity_model.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -69,7 +69,7 @@ rule sensitivity_paper_comparison:
     output:
         SENSITIVITY_PAPER_COMPARISON,
     log:
-        "logs/sensitivity/sensitivity_paper_comparison.log",
+        logfile("sensitivity/sensitivity_paper_comparison.log"),
     conda:
         "../envs/dmfcflow.yaml"
     script:

@@ -14,7 +14,7 @@ rule strategy_solve:
     output:
         f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
     log:
-        "logs/strategy/{scenario}/{kind}_{algorithm}.log",
+        logfile("strategy/{scenario}/{kind}_{algorithm}.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -57,7 +57,7 @@ rule strategy_certify:
     output:
         f"{STRATEGY_DIR}/certification.json",
     log:
-        "logs/strategy/{scenario}/certification.log",
+        logfile("strategy/{scenario}/certification.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -106,7 +106,7 @@ rule strategy_curves:
             subcategory="{scenario}",
         ),
     log:
-        "logs/strategy/{scenario}/curves.log",
+        logfile("strategy/{scenario}/curves.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -133,7 +133,7 @@ rule strategy_plant_check:
     output:
         f"{STRATEGY_DIR}/plant_check.csv",
     log:
-        "logs/strategy/{scenario}/plant_check.log",
+        logfile("strategy/{scenario}/plant_check.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -172,7 +172,7 @@ rule strategy_summary:
             category="06 Strategies",
         ),
     log:
-        "logs/strategy/summary.log",
+        logfile("strategy/summary.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

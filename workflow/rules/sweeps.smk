@@ -9,7 +9,7 @@ rule sweep_chunk:
     output:
         SWEEP_CHUNK,
     log:
-        "logs/sweeps/{sweep}/chunk_{chunk}.log",
+        logfile("sweeps/{sweep}/chunk_{chunk}.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -35,7 +35,7 @@ rule sweep_map:
             subcategory="{sweep}",
         ),
     log:
-        "logs/sweeps/{sweep}/map.log",
+        logfile("sweeps/{sweep}/map.log"),
     conda:
         "../envs/dmfcflow.yaml"
     script:

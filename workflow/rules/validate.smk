@@ -10,7 +10,7 @@ rule validate_raw_data:
     output:
         VALIDATED,
     log:
-        "logs/validate/validate_raw_data.log",
+        logfile("validate/validate_raw_data.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:

@@ -72,6 +72,17 @@ properties:
       as `dmfcflow validate RAW_DIR`); nothing downstream runs on invalid data.
     default: data/raw
 
+  results_dir:
+    type: string
+    pattern: "^[A-Za-z0-9_][A-Za-z0-9._-]*(/[A-Za-z0-9_][A-Za-z0-9._-]*)*$"
+    description: >-
+      Folder (relative, no '..') of every result, log and benchmark of the run, and of its
+      data-set stamp (dataset.json: the raw data it was made from). One folder per data
+      set: a run whose raw_dir holds other data than the stamp of a non-empty results_dir
+      stops before any job, naming both. `dmfcflow stale` lists what in it belongs to
+      scenarios or sweeps no longer configured.
+    default: results
+
   bounds:
     type: object
     description: Decision bounds [low, high] of the operating point for every optimiser and search.
