@@ -19,6 +19,8 @@ from conftest import snakemake as _snakemake
 pytestmark = pytest.mark.workflow
 
 POLARIZATION_ONLY = FIXTURES / "raw_polarization_only"
+# the lab's own results folder (config results_dir): never the shipped results/
+RESULTS = "results_own"
 
 
 def user_config(repo: Path) -> None:
@@ -26,6 +28,7 @@ def user_config(repo: Path) -> None:
     path = repo / "config" / "config.yaml"
     text = path.read_text()
     text = text.replace("raw_dir: data/raw", f"raw_dir: {POLARIZATION_ONLY}")
+    text = text.replace("results_dir: results\n", f"results_dir: {RESULTS}\n")
     text = re.sub(r"  levels:\n(    .*\n)+", "", text, count=1)
     # a cheaper campaign: one scenario, small optimiser budgets
     text = re.sub(
@@ -50,29 +53,29 @@ def user_run(tmp_path_factory):
 def test_runs_through_to_reports(user_run):
     repo, _ = user_run
     for target in (
-        "results/fit/coefficients.csv",
-        "results/model/coefficients.csv",
-        "results/strategy/paper_baseline/certification.json",
-        "results/summary.json",
-        "results/reports/campaign.html",
-        "results/reports/scenario_paper_baseline.html",
+        f"{RESULTS}/fit/coefficients.csv",
+        f"{RESULTS}/model/coefficients.csv",
+        f"{RESULTS}/strategy/paper_baseline/certification.json",
+        f"{RESULTS}/summary.json",
+        f"{RESULTS}/reports/campaign.html",
+        f"{RESULTS}/reports/scenario_paper_baseline.html",
     ):
         assert (repo / target).is_file(), target
     for skipped in (
-        "results/fit/crossover.json",
-        "results/analysis/response.csv",
-        "results/strategy/paper_baseline/plant_check.csv",
-        "results/analysis/paper_baseline/mechanism.csv",
-        "results/analysis/paper_baseline/efficiency.csv",
-        "results/preprocess/degradation_fit.csv",
-        "results/fit/validation.png",
+        f"{RESULTS}/fit/crossover.json",
+        f"{RESULTS}/analysis/response.csv",
+        f"{RESULTS}/strategy/paper_baseline/plant_check.csv",
+        f"{RESULTS}/analysis/paper_baseline/mechanism.csv",
+        f"{RESULTS}/analysis/paper_baseline/efficiency.csv",
+        f"{RESULTS}/preprocess/degradation_fit.csv",
+        f"{RESULTS}/fit/validation.png",
     ):
         assert not (repo / skipped).exists(), skipped
 
 
 def test_summary_says_what_was_skipped_and_why(user_run):
     repo, _ = user_run
-    summary = json.loads((repo / "results/summary.json").read_text())
+    summary = json.loads((repo / f"{RESULTS}/summary.json").read_text())
     skipped = summary["skipped"]
     assert set(skipped) == {
         "compensation",
@@ -102,14 +105,14 @@ def test_summary_says_what_was_skipped_and_why(user_run):
     design = summary["sensitivity_design"]
     assert design["levels_source"] == "inferred from the design runs"
     assert design["runs_per_level"]["T_K"] == {"298": 2, "313": 2, "328": 2, "343": 2}
-    marker = json.loads((repo / "results/validated/raw_data.json").read_text())
+    marker = json.loads((repo / f"{RESULTS}/validated/raw_data.json").read_text())
     assert marker["available"]["stages"]["main_effects"] is True
     assert marker["available"]["stages"]["crossover"] is False
 
 
 def test_fit_reports_ranks_and_held_terms(user_run):
     repo, _ = user_run
-    fit = json.loads((repo / "results/fit/fit_summary.json").read_text())
+    fit = json.loads((repo / f"{RESULTS}/fit/fit_summary.json").read_text())
     assert fit["constant_factors"] == ["C_M_mol_L", "F_M_ccm", "F_A_sccm"]
     ranks = fit["stage_ranks"]
     assert ranks["closed_circuit"]["rank"] == ranks["closed_circuit"]["n_parameters"] == 10
@@ -121,7 +124,7 @@ def test_fit_reports_ranks_and_held_terms(user_run):
 def test_strategy_varies_temperature_only(user_run):
     repo, _ = user_run
     held = {"C_M_mol_L": 1.0, "F_M_ccm": 4.5, "F_A_sccm": 108.7}
-    for path in (repo / "results/strategy/paper_baseline").glob("*_*.json"):
+    for path in (repo / f"{RESULTS}/strategy/paper_baseline").glob("*_*.json"):
         if path.name == "certification.json":
             continue
         doc = json.loads(path.read_text())
@@ -135,9 +138,29 @@ def test_strategy_varies_temperature_only(user_run):
 
 def test_reports_say_what_was_skipped(user_run):
     repo, _ = user_run
-    html = (repo / "results/reports/campaign.html").read_text()
+    html = (repo / f"{RESULTS}/reports/campaign.html").read_text()
     assert "What this data set allowed" in html
     assert "degradation compensation skipped" in html
     assert "polarization.csv has no co2_ppm column" in html
-    scenario = (repo / "results/reports/scenario_paper_baseline.html").read_text()
+    scenario = (repo / f"{RESULTS}/reports/scenario_paper_baseline.html").read_text()
     assert "no plant configured" in scenario
+
+
+def test_results_go_to_their_own_folder_and_never_mix(user_run):
+    """config results_dir: the lab's results and logs are in results_own/, stamped with
+    the fixture's raw data; the shipped data cannot run into that folder."""
+    from dmfcflow.workspace import raw_data_sha256
+
+    repo, _ = user_run
+    assert not (repo / "results").exists() and not (repo / "logs").exists()
+    assert (repo / RESULTS / "logs/fit/fit_model.log").is_file()
+    stamp = json.loads((repo / RESULTS / "dataset.json").read_text())
+    assert stamp["raw_dir"] == str(POLARIZATION_ONLY)
+    assert stamp["raw_data_sha256"] == raw_data_sha256(POLARIZATION_ONLY)
+    summary = json.loads((repo / RESULTS / "summary.json").read_text())
+    assert summary["data"]["raw_data_sha256"] == stamp["raw_data_sha256"]
+    proc = _snakemake(repo, "-n", "--config", "raw_dir=data/raw", check=False, cores=False)
+    assert proc.returncode != 0
+    out = proc.stdout + proc.stderr
+    assert f"results folder '{RESULTS}' holds the results of the raw data in" in out
+    assert "config raw_dir 'data/raw' holds other data" in out and "results_dir" in out

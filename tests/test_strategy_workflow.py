@@ -163,7 +163,7 @@ def test_strategy_stage_outputs(workdir):
             assert (folder / name).is_file(), name
     summary = pd.read_csv(workdir / "results/strategy/summary.csv")
     assert set(summary["scenario"]) == {"paper_baseline", "tight_band"}
-    assert (workdir / "logs/strategy/tight_band/regular_GA.log").is_file()
+    assert (workdir / "results/logs/strategy/tight_band/regular_GA.log").is_file()
 
 
 def test_editing_one_scenario_reruns_only_its_jobs(workdir):

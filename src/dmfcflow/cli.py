@@ -134,15 +134,14 @@ def _configure_stale(parser: argparse.ArgumentParser) -> None:
 def _stale(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    import yaml
+    from snakemake.exceptions import WorkflowError
     from snakemake.utils import update_config
     from snakemake.utils import validate as apply_schema
 
     from dmfcflow.data.readers import load_yaml
     from dmfcflow.sweeps.grid import n_chunks
     from dmfcflow.workspace import remove_paths, stale_paths
-
-    import yaml
-    from snakemake.exceptions import WorkflowError
 
     config: dict = {}
     try:

@@ -59,7 +59,7 @@ def result(name):
 
 def logfile(name):
     """Path of a job's log or benchmark file ``name``, under ``<results_dir>/logs``."""
-    return result(f"logs/{name}")
+    return f"{RESULTS_DIR}/logs/{name}"
 
 
 # The data-set stamp (rule dataset_stamp, results.smk): which raw data this folder holds.
