@@ -62,7 +62,7 @@ def logfile(name):
     return f"{RESULTS_DIR}/logs/{name}"
 
 
-# The data-set stamp (rule dataset_stamp, results.smk): which raw data this folder holds.
+# The data-set stamp, which raw data this folder holds (written by results.smk).
 DATASET_STAMP = result("dataset.json")
 # Stage 1, audit of the printed coefficients
 AUDIT_PAPER_POINTS = result("audit/paper_points.csv")
