@@ -1,41 +1,77 @@
 """Time of the degradation compensation and the staged fit on a raw-data folder.
 
 Usage: python benchmarks/bench_fit.py [--raw data/raw] [--config config/config.yaml]
-                                      [--dense-rows 1000000]
+                                      [--dense-rows 1000000] [--repeats N]
 
-Runs exactly what the rules preprocess_degradation and fit_model run (compensation,
-staged fit with the configured starts, leave-runs-out cross-validation) and prints the
-wall-clock and CPU times with the headline RMSEs as JSON. Target: fit <= 30 s.
+Without ``--dense-rows``: runs what the rules preprocess_degradation and fit_model run
+(compensation, staged fit with the configured starts, leave-runs-out cross-validation)
+and prints the wall-clock and CPU times with the headline RMSEs as JSON. Target: fit
+<= 30 s.
 
 ``--dense-rows N`` first densifies the raw folder to about N polarization rows (every
 run resampled on a fine current grid, as a 1 Hz logger would record it: linear
-interpolation of the measured curve plus 2 mV noise, seeded) and times validation,
-compensation and the whole fit stage (``identify``: binning, staged fit, CV, box
-check) on it. Target (issue 14): <= 60 s for the fit stage on 1,000,000 rows.
+interpolation of the measured curve plus 2 mV noise, seeded), then times each stage as
+its rules run it, files included:
+
+* ``validation``: reading and checking the raw folder (rule validate_raw's load_raw);
+* ``compensation``: degradation fit, compensation and writing the compensated CSV
+  (rule preprocess_degradation);
+* ``fit_stage``: rule fit_model (read the compensated CSV, ``identify``: binning,
+  staged fit, CV, residuals, box check; write the tables; draw the figures) plus rule
+  fit_crossover (binned CO2 points, fit, figure) -- the rules whose work depends on
+  the number of rows. Target (issue 14): <= 60 s on 1,000,000 rows;
+* ``fit_uncertainty``: the run-level bootstrap of rule fit_uncertainty (deployment
+  stage, results/fit/ensemble.csv), on the binned runs too.
+
+Every stage's wall time is the median over ``--repeats`` (the dense copy is made once);
+``load_average`` is the 1-min load when the measurement started and ended.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
+import statistics
 import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-import pandas as pd
-import yaml
+# Snakemake runs every job with OMP_NUM_THREADS, OPENBLAS_NUM_THREADS, ... set to the
+# rule's threads (1 for the fit rules); so does the benchmark, before numpy loads (set
+# them in the environment to measure otherwise). A 2-thread BLAS on the fit's tall
+# 13,000 x 5 Jacobians costs 4x the CPU, and far more wall time on a loaded machine.
+BLAS_THREAD_VARIABLES = (
+    "OMP_NUM_THREADS",
+    "GOTO_NUM_THREADS",
+    "OPENBLAS_NUM_THREADS",
+    "MKL_NUM_THREADS",
+    "VECLIB_MAXIMUM_THREADS",
+    "NUMEXPR_NUM_THREADS",
+)
+for _name in BLAS_THREAD_VARIABLES:
+    os.environ.setdefault(_name, "1")
 
-from dmfcflow import identification as idf
-from dmfcflow.data.degradation import (
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from dmfcflow import identification as idf  # noqa: E402
+from dmfcflow.data.degradation import (  # noqa: E402
     compensate,
     curve_readings,
     degradation_run_ids,
     fit_degradation,
+    read_compensated,
 )
-from dmfcflow.data.rawdata import load_raw
-from dmfcflow.model.parameters import load_parameter_set
+from dmfcflow.data.rawdata import load_raw  # noqa: E402
+from dmfcflow.identification.binning import bin_curves  # noqa: E402
+from dmfcflow.identification.bootstrap import bootstrap_ensemble  # noqa: E402
+from dmfcflow.model.crossover import crossover_points, fit_crossover, plot_crossover  # noqa: E402
+from dmfcflow.model.parameters import load_parameter_set  # noqa: E402
+from dmfcflow.report.plotting import savefig  # noqa: E402
+from dmfcflow.workflow_support import write_csv, write_json  # noqa: E402
 
 
 def compensated(raw, deg: dict):
@@ -47,6 +83,27 @@ def compensated(raw, deg: dict):
         slope_model=deg.get("slope_model", "auto"),
     )
     return dfit, compensate(raw.polarization, raw.runs, dfit, deg["reference_time_h"])
+
+
+def identify_kwargs(config: dict) -> dict:
+    """The keyword arguments rule fit_model passes to ``identify`` (its params)."""
+    fit_cfg, model = config["fit"], config["model"]
+    return {
+        "train_purposes": fit_cfg["train_purposes"],
+        "validation_purposes": fit_cfg["validation_purposes"],
+        "V_th_V": model["V_th_V"],
+        "n_starts": fit_cfg["n_starts"],
+        "seed": fit_cfg["seed"],
+        "max_nfev": fit_cfg["max_nfev"],
+        "n_screened": fit_cfg["n_screened_starts"],
+        "n_screen": fit_cfg["n_screen"],
+        "cv_folds": fit_cfg["cv_folds"],
+        "cv_n_starts": fit_cfg["cv_n_starts"],
+        "bounds": config["bounds"],
+        "box_j_A_cm2": fit_cfg["box_j_A_cm2"],
+        "box_grid_points": fit_cfg["box_grid_points"],
+        "max_points_per_run": fit_cfg["max_points_per_run"],
+    }
 
 
 def measure(raw_dir: str, config: dict) -> dict:
@@ -120,42 +177,120 @@ def densify(raw_dir: str, dest: Path, rows: int, seed: int = 1) -> Path:
     return dest
 
 
-def measure_dense(raw_dir: str, config: dict, rows: int) -> dict:
-    """Validation, compensation and the whole fit stage on a densified copy of raw_dir."""
-    deg, fit_cfg, model = config["degradation"], config["fit"], config["model"]
+def fit_model_rule(comp_csv: Path, raw, config: dict, out: Path) -> tuple[dict, object]:
+    """What rule fit_model does, timed by part (s), and its IdentificationResult."""
+    t0 = time.perf_counter()
+    comp = read_compensated(comp_csv)
+    t1 = time.perf_counter()
+    published = load_parameter_set(config["model"]["published_set"])
+    result = idf.identify(comp, raw.hfr, published, **identify_kwargs(config))
+    t2 = time.perf_counter()
+    write_csv(result.coefficients, out / "coefficients.csv")
+    write_json(result.summary, out / "fit_summary.json")
+    write_csv(result.residuals, out / "residuals.csv")
+    t3 = time.perf_counter()
+    savefig(idf.plot_parity(result.residuals), out / "parity.png")
+    savefig(idf.plot_runs(result.train, result.params), out / "runs.png")
+    if not result.validation.empty:
+        savefig(idf.plot_validation(result.validation, result.params), out / "validation.png")
+    t4 = time.perf_counter()
+    parts = {"read_csv": t1 - t0, "identify": t2 - t1, "write": t3 - t2, "figures": t4 - t3}
+    return parts, result
+
+
+def fit_crossover_rule(comp_csv: Path, config: dict, area_cm2: float, out: Path) -> float:
+    """Wall time (s) of what rule fit_crossover does (binned CO2 points)."""
+    fit_cfg = config["fit"]
+    t0 = time.perf_counter()
+    comp = read_compensated(comp_csv)
+    train, _ = bin_curves(
+        comp[comp["purpose"].isin(fit_cfg["train_purposes"])], fit_cfg["max_points_per_run"]
+    )
+    points = crossover_points(train, area_cm2)
+    model = fit_crossover(points)
+    write_json(model.to_dict(), out / "crossover.json")
+    savefig(plot_crossover(points, model), out / "crossover.png")
+    return time.perf_counter() - t0
+
+
+def fit_uncertainty_rule(comp_csv: Path, config: dict, fitted) -> float:
+    """Wall time (s) of the bootstrap of rule fit_uncertainty (binned runs)."""
+    fit_cfg, rob = config["fit"], config["robustness"]
+    t0 = time.perf_counter()
+    comp = read_compensated(comp_csv)
+    train = comp[comp["purpose"].isin(fit_cfg["train_purposes"])].reset_index(drop=True)
+    bootstrap_ensemble(
+        train,
+        fitted,
+        n_bootstrap=rob["n_bootstrap"],
+        seed=rob["seed"],
+        V_th_V=config["model"]["V_th_V"],
+        max_nfev=fit_cfg["max_nfev"],
+        max_points_per_run=fit_cfg["max_points_per_run"],
+    )
+    return time.perf_counter() - t0
+
+
+def dense_once(dense: Path, config: dict, out: Path) -> tuple[dict, dict]:
+    """One timing of every stage on the dense folder: (wall times in s, facts)."""
+    t0 = time.perf_counter()
+    raw = load_raw(dense)
+    t1 = time.perf_counter()
+    _, comp = compensated(raw, config["degradation"])
+    t2 = time.perf_counter()
+    write_csv(comp, out / "polarization_compensated.csv")
+    t3 = time.perf_counter()
+    fit_parts, result = fit_model_rule(out / "polarization_compensated.csv", raw, config, out)
+    area = float(raw.cell["active_area_cm2"])
+    crossover = fit_crossover_rule(out / "polarization_compensated.csv", config, area, out)
+    boot = fit_uncertainty_rule(out / "polarization_compensated.csv", config, result.params)
+    fit_model = sum(fit_parts.values())
+    wall = {
+        "validation": t1 - t0,
+        "compensation": t3 - t1,
+        "compensation_parts": {"compute": t2 - t1, "write_csv": t3 - t2},
+        "fit_stage": fit_model + crossover,
+        "fit_stage_parts": {"fit_model": fit_model, **fit_parts, "fit_crossover": crossover},
+        "fit_uncertainty": boot,
+    }
+    binning = result.summary["binning"]
+    facts = {
+        "rows": int(len(raw.polarization)),
+        "binning": {**binning, "runs_binned": len(binning["runs_binned"])},
+        "closed_circuit_points": result.fit.stages["closed_circuit"].n_points,
+        "rmse_mV": {k: 1e3 * v for k, v in result.summary["rmse_V"].items() if v is not None},
+    }
+    return wall, facts
+
+
+def median_of(samples: list[dict]) -> dict:
+    """Key-wise median of equally shaped (nested) dicts of numbers."""
+    first = samples[0]
+    if isinstance(first, dict):
+        return {k: median_of([s[k] for s in samples]) for k in first}
+    return statistics.median(samples)
+
+
+def measure_dense(raw_dir: str, config: dict, rows: int, repeats: int = 1) -> dict:
+    """Validation, compensation and the fit stage on a densified copy of raw_dir."""
     with tempfile.TemporaryDirectory(prefix="dmfcflow-dense-") as tmp:
         dense = densify(raw_dir, Path(tmp) / "raw", rows)
-        t0 = time.perf_counter()
-        raw = load_raw(dense)
-        t1 = time.perf_counter()
-        _, comp = compensated(raw, deg)
-        t2 = time.perf_counter()
-        result = idf.identify(
-            comp,
-            raw.hfr,
-            load_parameter_set(model["published_set"]),
-            train_purposes=fit_cfg["train_purposes"],
-            validation_purposes=fit_cfg["validation_purposes"],
-            V_th_V=model["V_th_V"],
-            n_starts=fit_cfg["n_starts"],
-            seed=fit_cfg["seed"],
-            max_nfev=fit_cfg["max_nfev"],
-            n_screened=fit_cfg["n_screened_starts"],
-            n_screen=fit_cfg["n_screen"],
-            cv_folds=fit_cfg["cv_folds"],
-            cv_n_starts=fit_cfg["cv_n_starts"],
-            bounds=config["bounds"],
-            box_j_A_cm2=fit_cfg["box_j_A_cm2"],
-            box_grid_points=fit_cfg["box_grid_points"],
-            max_points_per_run=fit_cfg.get("max_points_per_run", 100),
-        )
-        t3 = time.perf_counter()
-    binning = result.summary["binning"]
+        load = [os.getloadavg()[0]]
+        runs = []
+        for i in range(repeats):
+            out = Path(tmp) / f"results{i}"
+            out.mkdir()
+            runs.append(dense_once(dense, config, out))
+        load.append(os.getloadavg()[0])
+    walls = [w for w, _ in runs]
     return {
-        "rows": int(len(raw.polarization)),
-        "wall_s": {"validation": t1 - t0, "compensation": t2 - t1, "fit_stage": t3 - t2},
-        "binning": {**binning, "runs_binned": len(binning["runs_binned"])},
-        "rmse_mV": {k: 1e3 * v for k, v in result.summary["rmse_V"].items() if v is not None},
+        **runs[0][1],
+        "repeats": repeats,
+        "wall_s_median": median_of(walls),
+        "wall_s_each": [{k: w[k] for k in w if not k.endswith("_parts")} for w in walls],
+        "target_fit_stage_s": 60.0,
+        "blas_threads": os.environ["OPENBLAS_NUM_THREADS"],
+        "load_average_1min": load,
     }
 
 
@@ -164,14 +299,21 @@ def main() -> None:
     parser.add_argument("--raw", default=None, help="raw-data folder (default: config raw_dir)")
     parser.add_argument("--config", default="config/config.yaml")
     parser.add_argument("--dense-rows", type=int, help="densify to about this many rows first")
+    parser.add_argument("--repeats", type=int, default=1, help="runs; the median is reported")
     args = parser.parse_args()
     with open(args.config) as fh:
         config = yaml.safe_load(fh)
     raw_dir = args.raw or config["raw_dir"]
     if args.dense_rows:
-        print(json.dumps(measure_dense(raw_dir, config, args.dense_rows), indent=2))
+        report = measure_dense(raw_dir, config, args.dense_rows, args.repeats)
     else:
-        print(json.dumps(measure(raw_dir, config), indent=2))
+        runs = [measure(raw_dir, config) for _ in range(args.repeats)]
+        report = runs[0] | {
+            "repeats": args.repeats,
+            "wall_s": median_of([r["wall_s"] for r in runs]),
+            "cpu_s": median_of([r["cpu_s"] for r in runs]),
+        }
+    print(json.dumps(report, indent=2))
 
 
 if __name__ == "__main__":

@@ -126,3 +126,20 @@ def test_too_few_degradation_runs_is_an_error():
         dg.fit_degradation(
             pd.DataFrame(columns=["run_id", "j_A_cm2", "t_h", "V_V"]), slope_model="quadratic"
         )
+
+
+def test_compensated_table_is_read_with_its_own_types(tmp_path):
+    path = tmp_path / "polarization_compensated.csv"
+    path.write_text(
+        "run_id,purpose,seq,t_h,T_K,C_M_mol_L,F_M_ccm,F_A_sccm,j_A_cm2,V_V,V_comp_V\n"
+        "007,design,1,0.5,323,1,4.5,108.7,0,0.55,0.56\n"
+    )
+    table = dg.read_compensated(path)
+    assert table["run_id"].tolist() == ["007"]  # inferred, it would be the integer 7
+    assert table["T_K"].dtype == np.float64 and table["seq"].dtype == np.int64
+    path.write_text("run_id,purpose,seq\n007,design,1\n")
+    with pytest.raises(dg.DegradationError, match=r"polarization_compensated.csv: missing"):
+        dg.read_compensated(path)
+    path.write_text("run_id,purpose,seq,t_h\n007,design,1,soon\n")
+    with pytest.raises(dg.DegradationError, match=r"polarization_compensated.csv: .*'soon'"):
+        dg.read_compensated(path)

@@ -32,6 +32,7 @@ rule fit_uncertainty:
         robustness=config["robustness"],
         train_purposes=config["fit"]["train_purposes"],
         max_nfev=config["fit"]["max_nfev"],
+        max_points_per_run=config["fit"]["max_points_per_run"],
         V_th_V=config["model"]["V_th_V"],
     script:
         "../scripts/fit_uncertainty.py"

@@ -105,6 +105,7 @@ rule fit_crossover:
         "../envs/dmfcflow.yaml"
     params:
         train_purposes=config["fit"]["train_purposes"],
+        max_points_per_run=config["fit"]["max_points_per_run"],
     script:
         "../scripts/fit_crossover.py"
 

@@ -2,10 +2,8 @@
 
 import logging
 
-import pandas as pd
-
 from dmfcflow import identification as idf
-from dmfcflow.data.degradation import COMPENSATED_COLUMNS
+from dmfcflow.data.degradation import read_compensated
 from dmfcflow.data.rawdata import read_table
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.report.plotting import savefig
@@ -16,10 +14,7 @@ log = logging.getLogger("dmfcflow.fit")
 
 def main(snakemake):
     p = snakemake.params
-    comp = pd.read_csv(snakemake.input.compensated)
-    missing = [c for c in COMPENSATED_COLUMNS if c not in comp.columns]
-    if missing:
-        raise DmfcflowError(f"{snakemake.input.compensated}: missing column(s) {missing}")
+    comp = read_compensated(snakemake.input.compensated)
     result = idf.identify(
         comp,
         # optional: without hfr.csv the resistance sub-model is the published k5-k7

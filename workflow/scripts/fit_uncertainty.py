@@ -5,6 +5,7 @@ import time
 
 import pandas as pd
 
+from dmfcflow.data.degradation import read_compensated
 from dmfcflow.identification.bootstrap import (
     bootstrap_ensemble,
     coefficient_intervals,
@@ -20,7 +21,7 @@ log = logging.getLogger("dmfcflow.fit")
 def main(snakemake):
     p = snakemake.params
     rob = p.robustness
-    comp = pd.read_csv(snakemake.input.compensated)
+    comp = read_compensated(snakemake.input.compensated)
     train = comp[comp["purpose"].isin(p.train_purposes)].reset_index(drop=True)
     fitted = load_parameter_set(snakemake.input.fitted)
     t0 = time.perf_counter()
@@ -31,6 +32,7 @@ def main(snakemake):
         seed=rob["seed"],
         V_th_V=p.V_th_V,
         max_nfev=p.max_nfev,
+        max_points_per_run=p.max_points_per_run,
     )
     log.info("bootstrap: %d members in %.1f s", len(members), time.perf_counter() - t0)
     # full precision: the robust band is the spread of the members around "fitted"

@@ -51,6 +51,29 @@ class DegradationError(DmfcflowError):
     """The degradation data cannot support the requested regression."""
 
 
+#: Column types of the compensated table (``co2_ppm`` optional): read with these, not
+#: inferred, so a run id such as ``007`` stays text and T_K is a float as in memory.
+COMPENSATED_DTYPES = {
+    "run_id": "str",
+    "purpose": "str",
+    "seq": "int64",
+    **{c: "float64" for c in ("t_h", *OPERATING_POINT, "j_A_cm2", "V_V", "V_comp_V")},
+    "co2_ppm": "float64",
+}
+
+
+def read_compensated(path) -> pd.DataFrame:
+    """The compensated table written by :func:`compensate` (rule preprocess_degradation),
+    read with :data:`COMPENSATED_DTYPES`; DegradationError names the file on a missing
+    column or a value of the wrong type."""
+    try:
+        table = pd.read_csv(path, dtype=COMPENSATED_DTYPES)
+    except ValueError as err:
+        raise DegradationError(f"{path}: {err}") from None
+    _check_columns(table, COMPENSATED_COLUMNS, str(path))
+    return table
+
+
 @dataclass(frozen=True)
 class DegradationFit:
     """Result of the degradation regression.
@@ -137,10 +160,13 @@ def curve_readings(
     _check_columns(polarization, ("run_id", "t_h", "j_A_cm2", voltage_column), "polarization")
     grid = np.asarray(sorted(float(j) for j in j_A_cm2), dtype=float)
     rows = []
+    # one pass over the table (not one mask per run: 1 Hz campaigns have 1e6 rows)
+    wanted = polarization[polarization["run_id"].isin(list(run_ids))]
+    curves = dict(tuple(wanted.groupby("run_id", sort=False)))
     for run_id in run_ids:
-        curve = polarization[polarization["run_id"] == run_id].sort_values("j_A_cm2")
-        if curve.empty:
+        if run_id not in curves:
             raise DegradationError(f"polarization: no points for degradation run {run_id!r}")
+        curve = curves[run_id].sort_values("j_A_cm2")
         j = curve["j_A_cm2"].to_numpy(float)
         V = curve[voltage_column].to_numpy(float)
         t = curve["t_h"].to_numpy(float)

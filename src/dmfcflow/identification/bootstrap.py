@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from dmfcflow.identification.binning import bin_curves
 from dmfcflow.identification.result import ConvergenceError, IdentificationError
 from dmfcflow.identification.stages import closed_circuit_data, fit_open_circuit
 from dmfcflow.identification.varpro import fit_closed_circuit_arrays, from_k
@@ -57,10 +58,17 @@ def bootstrap_ensemble(
     seed: int,
     V_th_V: float,
     max_nfev: int = 400,
+    max_points_per_run: int = 100,
 ) -> list[ModelParameters]:
-    """``n_bootstrap`` parameter sets refitted on run-level bootstrap samples (seeded)."""
+    """``n_bootstrap`` parameter sets refitted on run-level bootstrap samples (seeded).
+
+    Runs of more than ``max_points_per_run`` points are binned first, as in the fit
+    (:mod:`dmfcflow.identification.binning`), so a replicate's cost does not grow with
+    the logging rate.
+    """
     if n_bootstrap < 2:
         raise IdentificationError(f"robustness.n_bootstrap: need >= 2, got {n_bootstrap}")
+    train, _ = bin_curves(train, max_points_per_run)
     rng = np.random.default_rng(int(seed))
     members: list[ModelParameters] = []
     failures = 0
