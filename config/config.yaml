@@ -56,9 +56,9 @@ fit:
   cv_n_starts: 2
   # Function evaluations allowed per start of the nonlinear least squares.
   max_nfev: 400
-  # Runs with more points than this are binned onto a current grid (half linear, half
-  # logarithmic in j; bin means) before the fit, its CV, the bootstrap and the crossover
-  # fit, so densely logged campaigns (1 Hz) fit about as fast as the shipped one.
+  # Runs with more points than this are binned onto a current grid (bin means) before
+  # the fit, its CV, the bootstrap and the crossover fit, so densely logged campaigns
+  # (1 Hz) fit about as fast as the shipped one.
   max_points_per_run: 100
   # Run purposes the model is trained on, and those it is validated against.
   train_purposes: [design, degradation]

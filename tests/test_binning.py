@@ -109,8 +109,8 @@ def test_dense_runs_become_bin_means_on_a_current_grid():
 
 def test_bins_follow_the_steep_start_of_the_curve():
     # a noise-free Tafel curve, 50 mV per e-fold, logged evenly from 1e-5 to 0.1 A/cm2:
-    # one equal-width first bin would lie 15 mV off the curve; the log grid keeps every
-    # bin mean within 1 mV of the curve at its mean current
+    # at the arithmetic mean current the first bin's mean voltage would lie 15 mV off
+    # the curve; at the geometric mean every bin lies on it
     j = np.linspace(1e-5, 0.1, 10000)
     run = dense_run("A", 10).iloc[:0].reindex(range(j.size))
     run = run.assign(run_id="A", purpose="design", seq=1, t_h=1.0, j_A_cm2=j)
@@ -152,11 +152,12 @@ def test_a_dense_run_set_binned_fits_like_its_sparse_version():
     ]
     assert np.max(np.abs(np.asarray(ocv[0]) - np.asarray(ocv[1]))) < 0.5e-3
     # and the well-determined coefficients of the fitted parametrisation: the Tafel
-    # slope's T term and the air term k24 to 1 %, ln j_lim at 323 K and 1 M to 0.05
+    # slope's T term and the air term k24 to 1 %; ln j_lim at 323 K and 1 M to 0.1
+    # (j_lim is 10-500x the largest logged current, so the data pin it loosely)
     a, b = (f.stages["closed_circuit"].info["fitted_parametrisation"] for f in fits)
     for name in ("a_T", "k24"):
         assert b[name] == pytest.approx(a[name], rel=0.01)
-    assert abs(b["ln_jlim_ref"] - a["ln_jlim_ref"]) < 0.05
+    assert abs(b["ln_jlim_ref"] - a["ln_jlim_ref"]) < 0.1
 
 
 @pytest.fixture

@@ -1,19 +1,18 @@
 """Densely logged curves reduced to a current grid before the fit (scales to 1 Hz logging).
 
 A run with more than ``max_points`` points (for example a campaign logged at 1 Hz) is
-cut into at most ``max_points`` current bins over its own positive range; each bin
-becomes one point: the mean current, voltage, compensated voltage, CO2 and time of its
-samples. The open-circuit points (j = 0) of a run become one point. Runs with at most
-``max_points`` points are left as they are, so binning never changes a small data set.
+cut into ``max_points`` equal-width current bins over its own range; each bin
+becomes one point: the mean current (see below), voltage, compensated voltage, CO2
+and time of its samples. The open-circuit points (j = 0) of a run become one point.
+Runs with at most ``max_points`` points are left as they are, so binning never
+changes a small data set.
 
-The bins are the cells of two grids laid over each other: ``max_points // 2``
-equal-width bins in j (the ohmic and mass-transport part of the curve) and the rest
-equal-width in ln j (the activation part, eq. 1's ``ln j`` terms). Equal widths in j
-alone would put the steep start of the curve into one wide first bin, whose mean
-voltage lies about ``0.3 b`` off the curve at its mean current (b the Tafel slope per
-e-fold: some 15 mV). Means of narrow bins keep the curve's shape and average the
-measurement noise down; the fit's cost then grows with the number of runs, not with
-the number of samples.
+A bin's current is the geometric mean of its samples' currents, ``exp(mean ln j)``:
+the activation terms of eq. 1 are linear in ln j, and with the arithmetic mean the
+first bin (the steep start of the curve) would lie about ``0.3 b`` off the curve (b
+the Tafel slope per e-fold: some 15 mV); elsewhere the bins are narrow against the
+curvature and the two means agree. Equal widths in j keep the weight of each part of
+the curve in the fit as in an evenly stepped sparse curve.
 
 The work is a few vectorised passes (the run ids are factorised once, then integer
 group-bys), about a second for 10^6 rows; the result is deterministic (stable sorts,
@@ -59,28 +58,23 @@ def bin_curves(points: pd.DataFrame, max_points: int) -> tuple[pd.DataFrame, dic
 
 def _bin_dense(points: pd.DataFrame, codes: np.ndarray, max_points: int) -> pd.DataFrame:
     """One row per (run, current bin), with the run code ``_run``; bin 0 holds the
-    run's j = 0 points, the others are the cells of the linear and the log grid."""
+    run's j = 0 points. A bin's current is the geometric mean of its samples'."""
     j = points["j_A_cm2"].to_numpy(float)
     if (j < 0).any():
         raise ValueError("bin_curves: negative current densities cannot be binned")
+    by_run = pd.Series(j).groupby(codes, sort=False)
+    lo, hi = by_run.transform("min").to_numpy(), by_run.transform("max").to_numpy()
+    width = np.where(hi > lo, (hi - lo) / max_points, 1.0)
+    index = 1 + np.minimum(np.floor((j - lo) / width), max_points - 1).astype(np.int64)
     positive = j > 0
-    by_run = pd.Series(np.where(positive, j, np.inf)).groupby(codes, sort=False)
-    lo = by_run.transform("min").to_numpy()  # smallest positive j of the run
-    hi = pd.Series(j).groupby(codes, sort=False).transform("max").to_numpy()
-    lo = np.where(np.isfinite(lo), lo, 1.0)
-    n_lin = max_points // 2
-    n_log = max_points - n_lin
-    jj = np.where(positive, j, lo)
-    span = hi > lo
-    lin = _grid_index(jj - lo, np.where(span, (hi - lo) / n_lin, 1.0), n_lin)
-    log = _grid_index(np.log(jj / lo), np.where(span, np.log(hi / lo) / n_log, 1.0), n_log)
-    frame = points.assign(_run=codes, _bin=np.where(positive, 1 + lin * n_log + log, 0))
+    frame = points.assign(
+        _run=codes,
+        _bin=np.where(positive, index, 0),
+        j_A_cm2=np.log(np.where(positive, j, 1.0)),  # ln j; the j = 0 bin stays 0
+    )
     means = [c for c in MEAN_COLUMNS if c in frame.columns]
     constant = [c for c in frame.columns if c not in (*means, "_run", "_bin")]
     grouped = frame.groupby(["_run", "_bin"], sort=True)
-    return grouped[means].mean().join(grouped[constant].first()).reset_index()
-
-
-def _grid_index(x: np.ndarray, width: np.ndarray, n: int) -> np.ndarray:
-    """Bin index 0..n-1 of ``x >= 0`` on an equal-width grid (the end in the last bin)."""
-    return np.minimum(np.floor(x / width), n - 1).astype(np.int64)
+    out = grouped[means].mean().join(grouped[constant].first()).reset_index()
+    out["j_A_cm2"] = np.where(out["_bin"] > 0, np.exp(out["j_A_cm2"]), 0.0)
+    return out
