@@ -123,6 +123,8 @@ def test_notebook_reads_exactly_its_rules_inputs(notebook, rules):
     assert inputs.pop("notebook") == str(rules["_repo"] / "workflow/notebooks" / notebook)
     # the package files the notebook imports are the job's code, not parameters
     inputs.pop("code", None)
+    # the HTML template of nbconvert (read by nbconvert, not by the notebook)
+    assert inputs.pop("template") == str(rules["_repo"] / "workflow/notebooks/report.html.j2")
     params = notebook_parameters(ROOT / "workflow/notebooks" / notebook)
     path_params = {k: v for k, v in params.items() if _looks_like_path(str(v))}
     assert set(path_params) == set(inputs), (
@@ -137,3 +139,24 @@ def test_notebook_reads_exactly_its_rules_inputs(notebook, rules):
     assert rule.params.paths.__name__ == "papermill_parameters"
     if "scenario" in params:
         assert "-r scenario {wildcards.scenario:q}" in rule.shellcmd
+
+
+@pytest.mark.parametrize("notebook", sorted(NOTEBOOKS))
+def test_contents_link_every_section(notebook):
+    """The table of contents links each "## " heading once, in order, by the anchor id
+    nbconvert gives it (the browser test checks the links resolve in the HTML)."""
+    import re
+
+    from dmfcflow.report.tables import html_anchor
+
+    nb = nbformat.read(ROOT / "workflow/notebooks" / notebook, as_version=4)
+    markdown = [c.source for c in nb.cells if c.cell_type == "markdown"]
+    headings = [m for src in markdown for m in re.findall(r"^## (.+)$", src, re.M)]
+    tocs = [src for src in markdown if src.startswith("**Contents**")]
+    assert len(tocs) == 1, f"{notebook}: one table of contents"
+    links = re.findall(r"\[([^\]]+)\]\(#([^)]+)\)", tocs[0])
+    assert [text for text, _ in links] == headings
+    assert [anchor for _, anchor in links] == [html_anchor(h) for h in headings]
+    first_code = next(i for i, c in enumerate(nb.cells) if c.cell_type == "code")
+    assert nb.cells.index(next(c for c in nb.cells if c.source in tocs)) < first_code
+    assert headings[0] == "Summary", f"{notebook} opens with its summary"

@@ -295,14 +295,15 @@ OPTIONAL_REPORT_INPUTS = {
 
 
 def papermill_parameters(wildcards, input):
-    """`-p NAME PATH` for every named input but the notebook and its code: a report notebook reads
-    exactly its rule's declared inputs, each passed as a papermill parameter; `-p NAME ''`
-    for each of its OPTIONAL_REPORT_INPUTS the rule lacks (its stage is skipped)."""
+    """`-p NAME PATH` for every named input but the notebook, its code and the HTML
+    template: a report notebook reads exactly its rule's declared inputs, each passed as
+    a papermill parameter; `-p NAME ''` for each of its OPTIONAL_REPORT_INPUTS the rule
+    lacks (its stage is skipped)."""
     names = set(input.keys())
     given = [
         f"-p {name} {shlex.quote(str(path))}"
         for name, path in input.items()
-        if name not in ("notebook", "code")
+        if name not in ("notebook", "code", "template")
     ]
     optional = OPTIONAL_REPORT_INPUTS[Path(input.notebook).name]
     return " ".join(given + [f"-p {n} ''" for n in optional if n not in names])

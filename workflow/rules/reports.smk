@@ -1,7 +1,8 @@
 # Stage 11: the headline numbers (summary.json) and the papermill-executed reports.
 # A report notebook reads exactly its rule's named inputs, each passed to it as a
 # papermill parameter of the same name (papermill_parameters in common.smk);
-# tests/test_notebooks.py checks the notebooks against these rules.
+# tests/test_notebooks.py checks the notebooks against these rules. The HTML is rendered
+# with notebooks/report.html.j2 (self-contained: it fetches nothing from the net).
 
 
 rule scenario_summary:
@@ -83,6 +84,8 @@ rule render_scenario_report:
         ),
         notebook=workflow_file("notebooks/scenario.ipynb"),
         code=package_code("notebooks/scenario.ipynb"),
+        # nbconvert's HTML template: nothing loaded from the net, figures with alt text
+        template=workflow_file("notebooks/report.html.j2"),
         summary=SCENARIO_SUMMARY,
         certification=CERTIFICATION,
         strategies_figure=STRATEGIES_FIGURE,
@@ -103,7 +106,8 @@ rule render_scenario_report:
         "(PYTHONPATH={params.package_path:q}"
         " papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
         " -r scenario {wildcards.scenario:q} {params.paths} --cwd . --no-progress-bar"
-        " && jupyter nbconvert --to html --no-input {output.notebook:q}"
+        " && jupyter nbconvert --to html --no-input --template-file {input.template:q}"
+        " {output.notebook:q}"
         " --output-dir {params.report_dir:q}) > {log:q} 2>&1"
 
 
@@ -133,6 +137,8 @@ rule render_campaign_report:
         ),
         notebook=workflow_file("notebooks/campaign.ipynb"),
         code=package_code("notebooks/campaign.ipynb"),
+        # nbconvert's HTML template: nothing loaded from the net, figures with alt text
+        template=workflow_file("notebooks/report.html.j2"),
         summary=SUMMARY,
         comparison=PAPER_COMPARISON,
         paper_points=AUDIT_PAPER_POINTS,
@@ -158,7 +164,8 @@ rule render_campaign_report:
         "(PYTHONPATH={params.package_path:q}"
         " papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
         " {params.paths} --cwd . --no-progress-bar"
-        " && jupyter nbconvert --to html --no-input {output.notebook:q}"
+        " && jupyter nbconvert --to html --no-input --template-file {input.template:q}"
+        " {output.notebook:q}"
         " --output-dir {params.report_dir:q}) > {log:q} 2>&1"
 
 
