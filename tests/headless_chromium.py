@@ -83,6 +83,8 @@ class Chromium:
     def __init__(self, binary: str, width: int = 1280, height: int = 1600, log: Path | None = None):
         """Start ``binary``; its own messages (stderr) go to ``log`` when given."""
         self.width, self.height = width, height
+        if log:
+            log.parent.mkdir(parents=True, exist_ok=True)
         self._profile = tempfile.TemporaryDirectory(prefix="dmfcflow-chromium-")
         to_browser_r, self._to_browser = os.pipe()
         self._from_browser, from_browser_w = os.pipe()

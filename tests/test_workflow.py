@@ -165,7 +165,7 @@ def test_notebook_runs_by_hand_with_papermill(run_dirs, tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     nb = nbformat.read(out, as_version=4)
     text = json.dumps([c.get("outputs", []) for c in nb.cells if c.cell_type == "code"])
-    assert "**tight_band**" in text and "15.0 %" in text
+    assert "**tight_band**" in text and "±15 %" in text
 
 
 def test_snakemake_report(run_dirs):
@@ -332,3 +332,45 @@ def test_editing_package_code_reruns_exactly_the_jobs_that_import_it(run):
     assert "rule audit_printed_coefficients:" not in out  # does not
     assert "rule validate_raw_data:" not in out
     assert "Nothing to be done" in _snakemake(d, "-n", cores=False).stdout
+
+
+# figures per report of the shipped study (every stage runs): the campaign's audit,
+# degradation, parity, validation, runs, main effects, step response and scenarios; a
+# scenario's strategies, convergence, efficiency, mechanism and channel profiles
+REPORT_FIGURES = {"campaign": 8, "scenario": 5}
+
+
+def test_reports_render_in_headless_chromium(run_dirs):
+    """Each results/reports/*.html loads in headless Chromium without a console error,
+    exception or failed load; every figure is there and decoded; every contents link
+    finds its heading. A screenshot of each page's top goes to test-artifacts/reports/
+    (DMFCFLOW_ARTIFACTS_DIR). Skipped with the reason where Chromium cannot be installed."""
+    import nbformat
+    from headless_chromium import ARTIFACTS, BrowserUnavailable, Chromium, chromium
+
+    first, _ = run_dirs
+    try:
+        binary = chromium()
+    except BrowserUnavailable as e:
+        pytest.skip(f"headless Chromium unavailable: {e}")
+    pages = sorted((first / "results/reports").glob("*.html"))
+    assert {p.stem for p in pages} == {
+        "campaign",
+        *(f"scenario_{name}" for name in _configured_scenarios()),
+    }
+    out = ARTIFACTS / "reports"
+    with Chromium(binary, log=out / "chromium.log") as browser:
+        for path in pages:
+            report = browser.load(path, out / f"{path.stem}.png")
+            print(f"screenshot: {report.screenshot}")
+            assert report.errors == [], f"{path.name}: {report.errors}"
+            images = report.state["images"]
+            nb = nbformat.read(path.with_suffix(".ipynb"), as_version=4)
+            figures = sum(
+                "image/png" in o.get("data", {}) for c in nb.cells for o in c.get("outputs", [])
+            )
+            assert len(images) == figures == REPORT_FIGURES[path.stem.split("_")[0]], path.name
+            assert all(i["decoded"] and i["width"] > 0 for i in images), (path.name, images)
+            assert all(i["alt"] for i in images), path.name
+            assert report.state["broken_links"] == [], path.name
+            assert report.state["toc_links"] >= 5, f"{path.name}: no table of contents"
