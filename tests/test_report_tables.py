@@ -284,8 +284,7 @@ def test_campaign_headlines_and_scenario_table():
         "4 adjustment(s), infeasible at confidence from j = 0.058 A/cm² (flagged below)"
     )
     assert lines[4] == (
-        "- **paper vs this run**: 2 numbers compared; 1 claim(s) that do not hold here "
-        "(flagged below)"
+        "- **paper vs this run**: 2 numbers compared; 1 claim(s) do not hold here (flagged below)"
     )
     shown = views.summary_strategy_table(strategies, {"tight_band": 15.0}).data
     assert shown["check"].tolist() == [
@@ -298,18 +297,23 @@ def test_campaign_headlines_and_scenario_table():
 def test_comparison_table_has_no_ellipsis_and_flags_failed_claims():
     frame = pd.DataFrame(
         {
-            "quantity": ["regular: deviation range", "adjustments", "claim"],
-            "paper": ["-41.8 … +40.93", "2", "no sacrifice"],
-            "this_run": ["-27.7 … 28.6", "4", "best 6.09"],
-            "unit": ["%", "count", "%"],
-            "note": [None, "reference minimum: 4", "does not hold; within the band"],
+            "quantity": ["regular: deviation range", "adjustments", "claim", "V at j_min"],
+            "paper": ["-41.8 … +40.93", "2", "no sacrifice", "0.3556"],
+            "this_run": ["-27.7 … 28.6", "4", "best 6.09", "-0.03713"],
+            "unit": ["%", "count", "%", "V"],
+            "note": [None, "reference minimum: 4", "does not hold; within the band", None],
         }
     )
     styler = views.comparison_table(frame)
     shown = styler.data
-    assert shown["paper"].tolist() == ["−41.8 to +40.93", "2", "no sacrifice"]
-    assert shown["this run"].tolist() == ["−27.7 to 28.6", "4", "best 6.09"]
-    assert shown["check"].tolist() == ["✓", "✓", "✗ does not hold"]
+    assert shown["paper"].tolist() == ["−41.8 to +40.93", "2", "no sacrifice", "0.3556"]
+    assert shown["this run"].tolist() == ["−27.7 to 28.6", "4", "best 6.09", "−0.03713"]
+    assert shown["check"].tolist() == [
+        "✓",
+        "✓",
+        "✗ does not hold",
+        "✗ V < 0: outside the model's validity",
+    ]
     assert "…" not in styler.to_html()
 
 

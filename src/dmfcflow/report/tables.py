@@ -212,7 +212,11 @@ def format_column(values: pd.Series, col: Column) -> tuple[list[str], str]:
     whole = factor == 1.0 and not scaled.empty and bool((scaled % 1 == 0).all())
     whole = whole and bool((scaled.abs() < 1e6).all())
     cells = [
-        (fmt(int(n * factor)) if whole else fmt(float(n) * factor, col.digits, col.trim))
+        (
+            fmt(int(n * factor))
+            if whole or (factor == 1.0 and isinstance(v, int | np.integer))
+            else fmt(float(n) * factor, col.digits, col.trim)
+        )
         if num and not pd.isna(n)
         else _text(v, col)
         for v, n, num in zip(values, numeric, is_number, strict=True)

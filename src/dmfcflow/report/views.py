@@ -350,13 +350,25 @@ def _number_or_text(value):
 
 
 def comparison_table(frame: pd.DataFrame):
-    """The paper's numbers beside this run's; a claim that does not hold is flagged."""
+    """The paper's numbers beside this run's; a claim that does not hold, and a voltage
+    below 0 (outside the model's validity), are flagged."""
     frame = frame.reset_index() if "quantity" not in frame.columns else frame
     notes = frame["note"].fillna("").astype(str)
-    flags = notes.map(lambda n: "does not hold" if n.startswith("does not hold") else "")
+    ours = frame["this_run"].map(_number_or_text)
+    negative = (frame["unit"] == "V") & ours.map(lambda v: isinstance(v, int | float) and v < 0)
+    flags = pd.Series(
+        [
+            _join(
+                "does not hold" if note.startswith("does not hold") else "",
+                "V < 0: outside the model's validity" if neg else "",
+            )
+            for note, neg in zip(notes, negative, strict=True)
+        ],
+        index=frame.index,
+    )
     text = frame.assign(
         paper=frame["paper"].map(_number_or_text),
-        this_run=frame["this_run"].map(_number_or_text),
+        this_run=ours,
         unit=frame["unit"].fillna("").map(pretty_unit),
         note=notes,
     )
@@ -473,7 +485,11 @@ def campaign_headlines(doc: dict, strategies: pd.DataFrame) -> str:
     failing = [r for r in comparison if str(r.get("note") or "").startswith("does not hold")]
     lines.append(
         f"- **paper vs this run**: {len(comparison)} numbers compared; "
-        f"{len(failing)} claim(s) that do not hold here (flagged below)"
+        + (
+            f"{len(failing)} claim(s) do not hold here (flagged below)"
+            if failing
+            else "every claim compared holds here"
+        )
     )
     if doc.get("skipped"):
         lines.append(f"- **skipped stages**: {', '.join(doc['skipped'])} (see below)")
