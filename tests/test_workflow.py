@@ -164,7 +164,8 @@ def test_notebook_runs_by_hand_with_papermill(run_dirs, tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     nb = nbformat.read(out, as_version=4)
-    text = json.dumps([c.get("outputs", []) for c in nb.cells if c.cell_type == "code"])
+    outputs = [c.get("outputs", []) for c in nb.cells if c.cell_type == "code"]
+    text = json.dumps(outputs, ensure_ascii=False)
     assert "**tight_band**" in text and "±15 %" in text
 
 
