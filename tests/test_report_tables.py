@@ -6,7 +6,7 @@ import re
 import pandas as pd
 import pytest
 
-from dmfcflow.report import views
+from dmfcflow.report import campaign_views, views
 from dmfcflow.report.tables import (
     FLAG_CSS,
     Column,
@@ -272,7 +272,7 @@ def test_campaign_headlines_and_scenario_table():
             "infeasible_at_j_A_cm2": [None, 0.058, 0.058],
         }
     )
-    lines = views.campaign_headlines(doc, strategies).splitlines()
+    lines = campaign_views.campaign_headlines(doc, strategies).splitlines()
     assert lines[0] == "- **data**: 2324 polarization points from 48 runs (virtual bench)"
     assert lines[1] == (
         "- **degradation**: the voltage falls by 0.301 ± 0.0074 mV/h "
@@ -286,7 +286,7 @@ def test_campaign_headlines_and_scenario_table():
     assert lines[4] == (
         "- **paper vs this run**: 2 numbers compared; 1 claim(s) do not hold here (flagged below)"
     )
-    shown = views.summary_strategy_table(strategies, {"tight_band": 15.0}).data
+    shown = campaign_views.summary_strategy_table(strategies, {"tight_band": 15.0}).data
     assert shown["check"].tolist() == [
         "✗ out of band (model, plant)",
         "✗ infeasible at confidence",
@@ -304,7 +304,7 @@ def test_comparison_table_has_no_ellipsis_and_flags_failed_claims():
             "note": [None, "reference minimum: 4", "does not hold; within the band", None],
         }
     )
-    styler = views.comparison_table(frame)
+    styler = campaign_views.comparison_table(frame)
     shown = styler.data
     assert shown["paper"].tolist() == ["−41.8 to +40.93", "2", "no sacrifice", "0.3556"]
     assert shown["this run"].tolist() == ["−27.7 to 28.6", "4", "best 6.09", "−0.03713"]
