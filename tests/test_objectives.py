@@ -14,7 +14,7 @@ from dmfcflow.analysis.efficiency import (
     plot_efficiency,
 )
 from dmfcflow.strategy import DecisionBounds, Scenario, solve_strategy
-from dmfcflow.strategy.efficient import reference_efficiency
+from dmfcflow.strategy.efficient import ScheduleEfficiencyProblem, reference_efficiency
 from dmfcflow.strategy.fronts import (
     RegularFrontProblem,
     nondominated,
@@ -23,11 +23,14 @@ from dmfcflow.strategy.fronts import (
 )
 from dmfcflow.strategy.objectives import (
     efficiency_valid,
+    eta_of,
     load_weights,
     mean_efficiency,
+    model_efficiency_fn,
     schedule_efficiency,
 )
 from dmfcflow.strategy.scan import GridScan
+from dmfcflow.strategy.switching import best_switches, polish_schedule, section_tables
 from dmfcflow.strategy.types import OperatingPoint, Section
 from dmfcflow.sweeps.grid import chunk_scenarios, n_chunks, sweep_scenarios
 from dmfcflow.sweeps.solve import solve_chunk
@@ -87,7 +90,8 @@ def test_regular_efficiency_finds_the_analytic_optimum(algorithm):
     assert s.sections[0].point.T_K == pytest.approx(320.5, abs=0.5)
 
 
-def test_adaptive_efficiency_and_reference_find_the_analytic_optimum():
+@pytest.mark.parametrize("algorithm", ["GA", "PSO"])
+def test_adaptive_efficiency_and_reference_find_the_analytic_optimum(algorithm):
     j = SCEN.j_grid(FAST["j_grid_points"])
     w = load_weights(None, j)
     ref = reference_efficiency(
@@ -108,13 +112,93 @@ def test_adaptive_efficiency_and_reference_find_the_analytic_optimum():
         SCEN,
         toy_voltage,
         BOUNDS,
-        "GA",
+        algorithm,
         objective="efficiency",
         efficiency=dict(efficiency_fn=toy_efficiency, weights=w, n_sections=2),
         **FAST,
     )
     assert s.status == "ok" and s.n_adjustments == 1
     assert _mean_eta(s) == pytest.approx(ADAPTIVE_OPTIMUM, rel=0.005)
+    assert s.switch_points_A_cm2 == [pytest.approx(0.04, abs=1.5e-3)]
+    unpolished = s.search["efficiency"]["unpolished_mean_eta"]
+    assert unpolished <= _mean_eta(s) + 1e-12  # the shared polish never loses
+
+
+def _brute_force_switches(viol, eta, j):
+    """Best (mean-free) eta integral and minimax violation over every switch placement."""
+    K, m = viol.shape
+    best, least = -np.inf, np.inf
+    for inner in itertools.combinations(range(1, m - 1), K - 1):
+        idx = (0, *inner, m - 1)
+        worst = max(viol[k, a : b + 1].max() for k, (a, b) in enumerate(zip(idx, idx[1:])))
+        total = sum(
+            np.trapezoid(eta[k, a : b + 1], j[a : b + 1])
+            for k, (a, b) in enumerate(zip(idx, idx[1:]))
+        )
+        least = min(least, worst)
+        if worst <= 0:
+            best = max(best, total)
+    return best, least
+
+
+def test_switch_points_are_the_exact_optimum_of_a_brute_force_search():
+    rng = np.random.default_rng(7)
+    n, K, m = 40, 3, 8
+    j = np.linspace(0.02, 0.06, m)
+    viol = rng.normal(-0.05, 0.1, size=(n, K, m))
+    eta = rng.uniform(0.0, 0.3, size=(n, K, m))
+    sw = best_switches(*section_tables(viol, eta, j, np.ones(m)))
+    n_feasible = 0
+    for i in range(n):
+        best, least = _brute_force_switches(viol[i], eta[i], j)
+        assert sw.G[i] == pytest.approx(least)
+        idx = sw.idx[i]
+        assert idx[0] == 0 and idx[-1] == m - 1 and np.all(np.diff(idx) > 0)
+        if least <= 0:
+            n_feasible += 1
+            assert sw.total[i] == pytest.approx(best)
+    assert 5 <= n_feasible < n  # both kinds of candidates occur
+
+
+def test_shared_polish_moves_a_switch_point_to_the_analytic_optimum():
+    # start from the schedule that switches at 0.03 (first point just holds V(0.03) = 0.24):
+    # mean 0.15 + 0.01 x 0.0075 / 0.04 = 0.1519; the optimum switches at 0.04 (0.155)
+    j = SCEN.j_grid(41)
+    w = np.ones_like(j)
+    first = BOUNDS.xl + np.array([0.35, 1.0, 0.5, 0.5]) * SPAN
+    second = BOUNDS.xl + np.array([0.5, 1.0, 0.5, 0.5]) * SPAN
+    pts, idx, vals = polish_schedule(
+        toy_voltage, toy_efficiency, BOUNDS, j, w, 0.3, 0.2, [first, second], [0, 10, 40]
+    )
+    assert idx == [0, 20, 40] and j[idx[1]] == pytest.approx(0.04)
+    assert sum(vals) / 0.04 == pytest.approx(ADAPTIVE_OPTIMUM, rel=1e-4)
+
+
+def test_band_voltage_decides_the_band_and_the_model_voltage_the_efficiency():
+    """Robust kinds hold the band on the prediction band edge; their efficiency is the
+    nominal model's, so the optimised mean eta is the reported one."""
+
+    class Crossover:
+        def flux_mol_s_cm2(self, j, T, C):
+            return 1e-8 * np.asarray(C) * np.ones_like(np.asarray(j, dtype=float))
+
+    eff = model_efficiency_fn(toy_voltage, Crossover())
+
+    def band_edge(X, j):  # a pessimistic band edge, 10 mV further from V_set
+        V = toy_voltage(X, j)
+        return V + np.where(V >= 0.3, 0.01, -0.01)
+
+    j = SCEN.j_grid(41)
+    X = BOUNDS.xl + np.array([[0.6, 0.5, 0.5, 0.5]]) * SPAN
+    own = eta_of(eff, toy_voltage(X, j), X, j, toy_voltage)
+    assert np.array_equal(eta_of(eff, band_edge(X, j), X, j, band_edge), own)
+    assert not np.allclose(eff.from_voltage(band_edge(X, j), X, j), own)
+    w = np.ones_like(j)
+    problem = ScheduleEfficiencyProblem(SCEN, band_edge, eff, BOUNDS, j, w, 2)
+    Z = np.array([[*X[0], *X[0]]])
+    eta_pct, G = problem.evaluate_schedules(Z)
+    assert G[0] <= 0
+    assert eta_pct[0] / 100 == pytest.approx(mean_efficiency(own, j, w)[0])
 
 
 def test_load_weights_shift_the_mean():
@@ -225,6 +309,20 @@ def test_invalid_efficiency_never_reaches_a_figure_or_a_mean():
     }
     assert not efficiency_valid(-0.1, 0.2) and not efficiency_valid(0.3, 1.2)
     assert efficiency_valid(0.3, 0.2)
+    # the scan behind the fronts, the maps and the references: a candidate with an invalid
+    # point has no mean, is never in band there and never on the regular front
+    jj = SCEN.j_grid(21)
+
+    def half_invalid(X, j_):
+        eta = toy_efficiency(X, j_)
+        return np.where((_u(X)[:, :1] > 0.5) & (np.asarray(j_)[None, :] > 0.05), np.nan, eta)
+
+    scan = GridScan.build(toy_voltage, half_invalid, BOUNDS, 5, jj)
+    bad = _u(scan.X)[:, 0] > 0.5
+    assert np.all(np.isnan(scan.mean_eta[bad])) and np.all(np.isfinite(scan.mean_eta[~bad]))
+    assert not scan.in_band(0.3, 1.0)[bad][:, jj > 0.05].any()
+    front = regular_front_scan(scan, 0.3)
+    assert len(front) and np.all((front["T_K"] - BOUNDS.xl[0]) / SPAN[0] <= 0.5)
 
 
 def test_editing_one_set_point_changes_only_its_chunks():

@@ -345,6 +345,32 @@ def test_reference_regular_finds_known_optimum_and_certifies():
     assert cert["all_targets_met"] is False
 
 
+def test_robust_regular_is_certified_on_its_band_deviation():
+    """A robust strategy holds the prediction band and the reference is searched on that
+    band: the gap compares band deviations, never the (smaller) nominal one with it."""
+    ref = reference_regular(BASE, toy_linear, BOUNDS, j_grid_points=41, grid_points=6)
+
+    def robust(algorithm, band_max_abs):
+        return dataclasses.replace(
+            ref,
+            algorithm=algorithm,
+            deviation_pct=_dev(0.7 * F_STAR),  # nominal model: well inside
+            robust_details={
+                "mode": "ensemble",
+                "nominal_model": False,
+                "band_deviation_pct": _dev(band_max_abs).to_json(),
+            },
+        )
+
+    cert = certify(
+        {"GA": robust("GA", 1.02 * F_STAR), "PSO": robust("PSO", 1.005 * F_STAR)}, {}, ref, ref
+    )
+    ga, pso = cert["algorithms"]["GA"]["regular"], cert["algorithms"]["PSO"]["regular"]
+    assert ga["gap_rel"] == pytest.approx(0.02, rel=1e-3) and not ga["within_tolerance"]
+    assert ga["nominal_max_abs_pct"] == pytest.approx(0.7 * F_STAR)
+    assert pso["gap_rel"] == pytest.approx(0.005, rel=1e-3) and pso["within_tolerance"]
+
+
 # --- curves and plant check ----------------------------------------------------------
 
 

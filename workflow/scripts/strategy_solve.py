@@ -27,8 +27,10 @@ def main(snakemake):
             snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
         )
     robust = unc is not None and kind_spec(w.kind).robust
+    voltage_fn = robust_voltage_fn(nominal, unc, scenario.V_set_V) if robust else nominal
     objective = {}
     if p.objective:
+        # efficiency from the nominal model; the band (and section count) on voltage_fn
         objective = efficiency_setup(
             w.kind,
             scenario,
@@ -37,11 +39,12 @@ def main(snakemake):
             snakemake.input.crossover[0],
             p.objective,
             p.optimisation["j_grid_points"],
+            band_voltage_fn=voltage_fn,
         )
     strategy = solve_strategy(
         w.kind,
         scenario,
-        robust_voltage_fn(nominal, unc, scenario.V_set_V) if robust else nominal,
+        voltage_fn,
         bounds,
         w.algorithm,
         **p.optimisation,

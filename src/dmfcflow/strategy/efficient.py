@@ -2,16 +2,21 @@
 
 * Regular (one operating point): :class:`RegularEfficiencyProblem`, GA/PSO over x.
 * Adaptive with K sections: :class:`ScheduleEfficiencyProblem`, GA/PSO over the K
-  operating points and K - 1 switch positions on the grid, all at once (the efficiency of
-  a section depends on where its neighbours switch, so sections cannot be solved one by
-  one as in the paper's eq. 2). K is the fewest sections the reference scan needs
-  (:func:`minimal_sections`) unless given.
-* References: the scan's exact grid optimum (:mod:`dmfcflow.strategy.scan`), every section
-  polished with SLSQP; :func:`certify_efficiency` compares GA/PSO with them.
+  operating points all at once, each candidate scored with its exact best switch points
+  (:mod:`dmfcflow.strategy.switching`; the efficiency of a section depends on where its
+  neighbours switch, so sections cannot be solved one by one as in the paper's eq. 2).
+  K is the fewest sections the reference scan needs (:func:`minimal_sections`) unless
+  given.
+* References: the scan's exact grid optimum (:mod:`dmfcflow.strategy.scan`), refined by
+  the polish GA and PSO get too (:func:`~dmfcflow.strategy.switching.polish_schedule`);
+  :func:`certify_efficiency` compares GA/PSO with them.
 
-Objective F (minimised): ``-100 mean_eta`` (percent); constraint G (<= 0 feasible): the
-largest ``|V - V_set| / V_set - a`` over the grid; an undefined voltage or an invalid
-efficiency (V <= 0, eta outside [0, 1]) counts ``NAN_VIOLATION``.
+The band is held on the voltage function the kind is solved on (the robust band edge of
+a robust kind); eta is always the efficiency model's own (the nominal model and the
+crossover sub-model). Objective F (minimised): ``-100 mean_eta`` (percent); constraint G
+(<= 0 feasible): the largest ``|V - V_set| / V_set - a`` over the grid under the best
+switch points; an undefined voltage or an invalid efficiency (V <= 0, eta outside
+[0, 1]) counts ``NAN_VIOLATION``.
 """
 
 from __future__ import annotations
@@ -22,7 +27,6 @@ from pymoo.core.problem import Problem
 from dmfcflow.strategy.adaptive import adaptive_strategy
 from dmfcflow.strategy.objectives import (
     EfficiencyFn,
-    cumulative_integral,
     eta_of,
     schedule_efficiency,
     weight_normaliser,
@@ -35,16 +39,22 @@ from dmfcflow.strategy.problems import (
     VoltageFn,
     relative_deviation,
 )
-from dmfcflow.strategy.reference import REFERENCE
+from dmfcflow.strategy.reference import REFERENCE, certified_max_abs_pct
 from dmfcflow.strategy.regular import regular_strategy, section_record
 from dmfcflow.strategy.runner import solve
-from dmfcflow.strategy.scan import GridScan, polish_efficiency
+from dmfcflow.strategy.scan import GridScan
+from dmfcflow.strategy.switching import (
+    Switching,
+    best_switches,
+    polish_schedule,
+    section_tables,
+)
 from dmfcflow.strategy.types import Provenance, Strategy
 
 
 def _violation_and_eta(voltage_fn, efficiency_fn, X, j, scenario: Scenario):
     V = np.asarray(voltage_fn(X, j), dtype=float)
-    eta = eta_of(efficiency_fn, V, X, j)
+    eta = eta_of(efficiency_fn, V, X, j, voltage_fn)
     viol = np.abs(relative_deviation(V, scenario.V_set_V)) - scenario.band
     viol = np.where(np.isfinite(viol) & np.isfinite(eta), viol, NAN_VIOLATION)
     return viol, np.where(np.isfinite(eta), eta, 0.0)
@@ -53,9 +63,11 @@ def _violation_and_eta(voltage_fn, efficiency_fn, X, j, scenario: Scenario):
 class ScheduleEfficiencyProblem(Problem):
     """K sections (K = 1: the regular problem) maximising the load-weighted mean eta.
 
-    Variables: K operating points (4 each, search box ``BOUND_MARGIN`` wider, clipped onto
-    the bounds) then K - 1 switch positions u in [0, 1]; sorted, ``round(u (m - 1))`` are the
-    grid indices of the switches. Empty sections violate the constraint.
+    Variables: the K operating points (4 each, search box ``BOUND_MARGIN`` wider, clipped
+    onto the bounds), section k holding point k. The switch points are not variables:
+    every candidate gets its exact best switch indices on the grid
+    (:mod:`dmfcflow.strategy.switching`), so GA/PSO search the 4 K continuous variables
+    and the switch points are optimised the same way as in the reference scan.
     """
 
     def __init__(self, scenario, voltage_fn, efficiency_fn, bounds, j_grid, weights, n_sections):
@@ -68,39 +80,39 @@ class ScheduleEfficiencyProblem(Problem):
         self.K = int(n_sections)
         self.Z = weight_normaliser(self.j_grid, self.weights)
         pad = BOUND_MARGIN * (bounds.xu - bounds.xl)
-        xl = np.concatenate([np.tile(bounds.xl - pad, self.K), np.zeros(self.K - 1)])
-        xu = np.concatenate([np.tile(bounds.xu + pad, self.K), np.ones(self.K - 1)])
+        xl = np.tile(bounds.xl - pad, self.K)
+        xu = np.tile(bounds.xu + pad, self.K)
         super().__init__(n_var=xl.size, n_obj=1, n_ieq_constr=1, xl=xl, xu=xu)
 
-    def decode(self, Z):
-        """Operating points (n, K, 4) clipped onto the bounds, switch indices (n, K + 1)."""
+    def points(self, Z) -> np.ndarray:
+        """Operating points (n, K, 4) of decision vectors Z (n, 4 K), clipped onto the bounds."""
         Z = np.atleast_2d(np.asarray(Z, dtype=float))
-        n, m = Z.shape[0], self.j_grid.size
-        X = self.decision_bounds.clip(Z[:, : 4 * self.K].reshape(n, self.K, 4))
-        u = np.sort(np.clip(Z[:, 4 * self.K :], 0.0, 1.0), axis=1)
-        inner = np.rint(u * (m - 1)).astype(int)
-        idx = np.column_stack([np.zeros(n, dtype=int), inner, np.full(n, m - 1)])
-        return X, idx
+        return self.decision_bounds.clip(Z.reshape(Z.shape[0], self.K, 4))
+
+    def switching(self, X) -> Switching:
+        """Best switch indices, worst violation and eta integral of points X (n, K, 4)."""
+        n, m = X.shape[0], self.j_grid.size
+        viol, eta = _violation_and_eta(
+            self.voltage_fn,
+            self.efficiency_fn,
+            X.reshape(n * self.K, 4),
+            self.j_grid,
+            self.scenario,
+        )
+        W, S = section_tables(
+            viol.reshape(n, self.K, m), eta.reshape(n, self.K, m), self.j_grid, self.weights
+        )
+        return best_switches(W, S)
+
+    def decode(self, Z):
+        """Operating points (n, K, 4) and their best switch indices (n, K + 1)."""
+        X = self.points(Z)
+        return X, self.switching(X).idx
 
     def evaluate_schedules(self, Z):
-        """(100 mean eta, G) per candidate schedule."""
-        X, idx = self.decode(Z)
-        n, m = X.shape[0], self.j_grid.size
-        cols = np.arange(m)[None, :]
-        G = np.full(n, -np.inf)
-        total = np.zeros(n)
-        rows = np.arange(n)
-        for k in range(self.K):
-            viol, eta = _violation_and_eta(
-                self.voltage_fn, self.efficiency_fn, X[:, k], self.j_grid, self.scenario
-            )
-            a, b = idx[:, k], idx[:, k + 1]
-            inside = (cols >= a[:, None]) & (cols <= b[:, None])
-            G = np.maximum(G, np.max(np.where(inside, viol, -np.inf), axis=1))
-            G = np.where(b > a, G, np.maximum(G, NAN_VIOLATION))
-            cum = cumulative_integral(eta, self.j_grid, self.weights)
-            total += cum[rows, b] - cum[rows, a]
-        return 100.0 * total / self.Z, G
+        """(100 mean eta, G) per candidate, each with its best switch points."""
+        sw = self.switching(self.points(Z))
+        return 100.0 * sw.total / self.Z, sw.G
 
     def _evaluate(self, X, out, *args, **kwargs):
         eta_pct, G = self.evaluate_schedules(X)
@@ -149,9 +161,11 @@ def solve_efficiency(
 ) -> Strategy:
     """GA/PSO strategy of ``kind`` maximising mean eta in the band (adaptive: K sections).
 
-    With ``polish`` (default) each section's operating point found by the algorithm is
-    refined by SLSQP on its own section (switch points kept): a memetic finish, since the
-    optimum sits on the band constraint where GA/PSO converge slowly.
+    Every candidate is scored with its exact best switch points
+    (:class:`ScheduleEfficiencyProblem`). With ``polish`` (default) the schedule found is
+    refined by :func:`~dmfcflow.strategy.switching.polish_schedule` (SLSQP per section,
+    then single switch-point moves), the same polish as the reference's: a memetic finish,
+    since the optimum sits on the band constraint where GA/PSO converge slowly.
     """
     j = scenario.j_grid(j_grid_points)
     K = 1 if kind == "regular" else int(n_sections)
@@ -160,10 +174,13 @@ def solve_efficiency(
     X, idx = problem.decode(res.x)
     points = [X[0, k] for k in range(K)]
     if polish and res.feasible:
-        points = _polish_sections(problem, points, idx[0])
-    sections = [
-        section_record(points[k], j, idx[0, k], idx[0, k + 1], voltage_fn) for k in range(K)
-    ]
+        sections = polished_sections(
+            scenario, voltage_fn, efficiency_fn, bounds, j, weights, points, idx[0]
+        )
+    else:
+        sections = [
+            section_record(points[k], j, idx[0, k], idx[0, k + 1], voltage_fn) for k in range(K)
+        ]
     sections = [s for s in sections if s.j_end_A_cm2 > s.j_start_A_cm2]
     fields = dict(
         objective="efficiency",
@@ -171,33 +188,36 @@ def solve_efficiency(
         n_evaluations=res.n_evaluations,
         history=res.history,
         search=_efficiency_fields(
-            sections, efficiency_fn, j, weights, load_weighting, {"n_sections_target": K}
+            sections,
+            efficiency_fn,
+            j,
+            weights,
+            load_weighting,
+            # what the algorithm itself found, before the shared polish
+            {
+                "n_sections_target": K,
+                "unpolished_mean_eta": -res.f / 100.0 if res.feasible else None,
+            },
         ),
     )
     return _as_strategy(kind, scenario, algorithm, sections, voltage_fn, j, res.feasible, fields)
 
 
-def _polish_sections(problem: ScheduleEfficiencyProblem, points, idx):
-    j, w = problem.j_grid, problem.weights
-    sc = problem.scenario
-    out = []
-    for k, x in enumerate(points):
-        a, b = int(idx[k]), int(idx[k + 1])
-        if b <= a:
-            out.append(x)
-            continue
-        x1, _ = polish_efficiency(
-            problem.voltage_fn,
-            problem.efficiency_fn,
-            problem.decision_bounds,
-            j[a : b + 1],
-            w[a : b + 1],
-            sc.V_set_V,
-            sc.band,
-            x,
-        )
-        out.append(x1)
-    return out
+def polished_sections(scenario, voltage_fn, efficiency_fn, bounds, j, weights, points, idx):
+    """Section records of K points and switch indices after :func:`polish_schedule`
+    (the polish every algorithm and the reference share)."""
+    pts, idx, _ = polish_schedule(
+        voltage_fn,
+        efficiency_fn,
+        bounds,
+        j,
+        weights,
+        scenario.V_set_V,
+        scenario.band,
+        points,
+        idx,
+    )
+    return [section_record(pts[k], j, idx[k], idx[k + 1], voltage_fn) for k in range(len(pts))]
 
 
 def _as_strategy(kind, scenario, algorithm, sections, voltage_fn, j, feasible, fields):
@@ -240,7 +260,8 @@ def reference_efficiency(
     scan: GridScan | None = None,
     coefficients_sha256: str | None = None,
 ) -> Strategy:
-    """Deterministic reference of the efficiency objective: grid-exact DP + SLSQP per section.
+    """Deterministic reference of the efficiency objective: the grid-exact DP schedule
+    refined by the polish the algorithms share (:func:`polished_sections`).
 
     Regular: K = 1. Adaptive: ``n_sections`` or the fewest sections that hold the band
     (<= ``max_sections``). ``search.grid_exact`` holds the grid optimum before polishing.
@@ -259,19 +280,17 @@ def reference_efficiency(
     grid_exact = {"n_sections": K, "mean_eta": entry and entry["mean_eta"]}
     if not entry or entry["mean_eta"] is None:
         return _infeasible_reference(kind, scenario, j, provenance, grid_exact)
-    sections = []
-    for c, a, b in entry["sections"]:
-        x, _ = polish_efficiency(
-            voltage_fn,
-            efficiency_fn,
-            bounds,
-            j[a : b + 1],
-            np.asarray(weights)[a : b + 1],
-            scenario.V_set_V,
-            scenario.band,
-            scan.X[c],
-        )
-        sections.append(section_record(x, j, a, b, voltage_fn))
+    cands, starts = zip(*((c, a) for c, a, _ in entry["sections"]), strict=True)
+    sections = polished_sections(
+        scenario,
+        voltage_fn,
+        efficiency_fn,
+        bounds,
+        j,
+        weights,
+        [scan.X[c] for c in cands],
+        [*starts, j.size - 1],
+    )
     fields = dict(
         objective="efficiency",
         provenance=provenance,
@@ -320,6 +339,7 @@ def certify_efficiency(
         gap = (ref_eta - eta) / ref_eta if (ok and ref_eta) else None
         out[name] = {
             "mean_eta": eta,
+            "unpolished_mean_eta": s.search.get("efficiency", {}).get("unpolished_mean_eta"),
             "reference_mean_eta": ref_eta,
             "gap_rel": gap,
             "within_band": bool(s.within_band),
@@ -339,12 +359,18 @@ def efficiency_setup(
     crossover_path,
     settings: dict,
     j_grid_points: int,
+    band_voltage_fn: VoltageFn | None = None,
 ) -> dict:
     """Keyword arguments of :func:`~dmfcflow.strategy.kinds.solve_strategy` for
     ``objective: efficiency``, from the crossover model file and the objective settings
-    ``{LHV_kJ_mol, load_weighting, reference_grid_points, max_sections}``. The adaptive
-    section count is the fewest the reference scan needs (``max_sections`` if none holds)."""
+    ``{LHV_kJ_mol, load_weighting, reference_grid_points, max_sections}``.
+
+    The efficiency comes from ``voltage_fn`` (the nominal model); the band is held on
+    ``band_voltage_fn`` (the voltage function the kind is solved on, default
+    ``voltage_fn``). Adaptive kinds get the fewest sections with which the reference scan
+    holds that band (``max_sections`` if none does), so solve and certification agree."""
     from dmfcflow.model.crossover import CrossoverModel
+    from dmfcflow.strategy.kinds import kind_spec
     from dmfcflow.strategy.objectives import load_weights, model_efficiency_fn
 
     efficiency_fn = model_efficiency_fn(
@@ -354,9 +380,14 @@ def efficiency_setup(
     weights = load_weights(settings.get("load_weighting"), j)
     spec = dict(efficiency_fn=efficiency_fn, weights=weights)
     spec["load_weighting"] = settings.get("load_weighting") or "uniform"
-    if kind == "adaptive":
+    if kind_spec(kind).base == "adaptive":
         scan = GridScan.build(
-            voltage_fn, efficiency_fn, bounds, settings["reference_grid_points"], j, weights
+            band_voltage_fn or voltage_fn,
+            efficiency_fn,
+            bounds,
+            settings["reference_grid_points"],
+            j,
+            weights,
         )
         K = minimal_sections(scan, scenario, settings["max_sections"])
         spec["n_sections"] = K or settings["max_sections"]
@@ -394,7 +425,8 @@ def certify_efficiency_documents(
         for name, gap in certify_efficiency(found, refs[kind], tolerance_rel).items():
             s, ref = found[name], refs[kind]
             gap.update(
-                max_abs_pct=s.deviation_pct.max_abs,
+                max_abs_pct=certified_max_abs_pct(s),
+                nominal_max_abs_pct=s.deviation_pct.max_abs,
                 reference_max_abs_pct=ref.deviation_pct.max_abs,
                 status=s.status,
                 reference_status=ref.status,

@@ -85,7 +85,7 @@ class RegularFrontProblem(Problem):
     def objectives(self, X):
         X = self.decision_bounds.clip(np.atleast_2d(X))
         V = np.asarray(self.voltage_fn(X, self.j_grid), dtype=float)
-        eta = eta_of(self.efficiency_fn, V, X, self.j_grid)
+        eta = eta_of(self.efficiency_fn, V, X, self.j_grid, self.voltage_fn)
         dev = np.abs(relative_deviation(V, self.scenario.V_set_V)) * 100.0
         bad = np.sum(~(np.isfinite(dev) & np.isfinite(eta)), axis=1).astype(float)
         with np.errstate(invalid="ignore"):

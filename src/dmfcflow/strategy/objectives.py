@@ -77,13 +77,24 @@ def model_efficiency_fn(
     efficiency_fn.from_voltage = lambda V, X, j: efficiency_from_voltage(
         V, X, j, crossover, LHV_kJ_mol
     )
+    efficiency_fn.voltage_fn = voltage_fn
     return efficiency_fn
 
 
-def eta_of(efficiency_fn: EfficiencyFn, V, X, j):
-    """eta from already computed voltages when the efficiency_fn can (saves a model call)."""
+def eta_of(efficiency_fn: EfficiencyFn, V, X, j, voltage_fn: VoltageFn | None = None):
+    """eta (n, m) at X (n, 4), j (m,), reusing the voltages ``V`` = ``voltage_fn(X, j)`` when
+    they are the efficiency model's own (saves a model call).
+
+    Voltages of another function (e.g. the robust band edge of
+    :func:`~dmfcflow.strategy.robust.robust_voltage_fn`, which only constrains the band)
+    are not an efficiency: eta is then evaluated on the efficiency model's voltage.
+    ``voltage_fn=None`` means V is the efficiency model's own.
+    """
     from_voltage = getattr(efficiency_fn, "from_voltage", None)
-    return from_voltage(V, X, j) if from_voltage else np.asarray(efficiency_fn(X, j), dtype=float)
+    own = voltage_fn is None or voltage_fn is getattr(efficiency_fn, "voltage_fn", None)
+    if from_voltage is not None and own:
+        return from_voltage(V, X, j)
+    return np.asarray(efficiency_fn(X, j), dtype=float)
 
 
 def load_weights(spec, j_grid) -> np.ndarray:

@@ -358,13 +358,30 @@ def certify(
     }
 
 
+def certified_max_abs_pct(strategy: Strategy) -> float:
+    """Largest deviation (%) on the voltage function the strategy was solved on.
+
+    A robust strategy (``robust_details.mode == "ensemble"``) holds the band for the
+    prediction band, and the reference is searched on that band too, so its band
+    deviation is compared; ``deviation_pct`` is always the nominal model's.
+    """
+    details = strategy.robust_details or {}
+    if details.get("mode") == "ensemble" and not details.get("nominal_model", False):
+        band = details.get("band_deviation_pct") or {}
+        value = band.get("max_abs")
+        return float("nan") if value is None else float(value)
+    return strategy.deviation_pct.max_abs
+
+
 def _regular_gap(reg: Strategy, ref: Strategy, tolerance_rel: float) -> dict:
-    """Largest deviation of a regular strategy against the reference's (relative gap)."""
-    dev, ref_dev = reg.deviation_pct.max_abs, ref.deviation_pct.max_abs
+    """Largest deviation of a regular strategy against the reference's (relative gap),
+    both on the voltage function the reference searched (:func:`certified_max_abs_pct`)."""
+    dev, ref_dev = certified_max_abs_pct(reg), ref.deviation_pct.max_abs
     finite = bool(ref_dev and np.isfinite(ref_dev) and np.isfinite(dev))
     gap = (dev - ref_dev) / ref_dev if finite else float("nan")
     return {
         "max_abs_pct": dev,
+        "nominal_max_abs_pct": reg.deviation_pct.max_abs,
         "reference_max_abs_pct": ref_dev,
         "gap_rel": gap,
         "gap_pct_points": dev - ref_dev if np.isfinite(gap) else float("nan"),
@@ -394,7 +411,8 @@ def _adaptive_gap(ada: Strategy, ref: Strategy) -> dict:
         "reference_n_adjustments": ref.n_adjustments,
         "extra_adjustments": extra,
         "minimal": minimal,
-        "max_abs_pct": ada.deviation_pct.max_abs,
+        "max_abs_pct": certified_max_abs_pct(ada),
+        "nominal_max_abs_pct": ada.deviation_pct.max_abs,
         "reference_max_abs_pct": ref.deviation_pct.max_abs,
         "covered_to_j_A_cm2": ada.covered_to_j_A_cm2,
         "reference_covered_to_j_A_cm2": ref.covered_to_j_A_cm2,

@@ -40,6 +40,9 @@ POLISH_BAND_SHRINK = 1e-9
 class GridScan:
     """Voltages ``V`` and efficiencies ``eta`` (N, m) of candidates ``X`` on grid ``j``.
 
+    ``V`` decides the band (the nominal model, or the robust band edge of a robust kind);
+    ``eta`` is always the efficiency model's own (nominal voltage, see
+    :func:`~dmfcflow.strategy.objectives.eta_of`).
     ``weights`` are the load weights on ``j``; ``cum`` the cumulative weighted efficiency
     integral per candidate (invalid points contribute 0 there, and are never in band).
     """
@@ -55,7 +58,7 @@ class GridScan:
         self.cum = cumulative_integral(np.where(self.valid, self.eta, 0.0), self.j, self.weights)
         self.Z = weight_normaliser(self.j, self.weights)
         Vf = np.where(np.isfinite(self.V), self.V, np.nan)
-        allvalid = self.valid.all(axis=1)
+        allvalid = self.valid.all(axis=1) & np.isfinite(self.V).all(axis=1)
         self.V_max = np.where(allvalid, np.nanmax(Vf, axis=1), np.inf)
         self.V_min = np.where(allvalid, np.nanmin(Vf, axis=1), -np.inf)
         self.mean_eta = np.where(allvalid, self.cum[:, -1] / self.Z, np.nan)
@@ -79,7 +82,7 @@ class GridScan:
         V = np.concatenate(
             [np.asarray(voltage_fn(X[i : i + BATCH], j)) for i in range(0, len(X), BATCH)]
         )
-        eta = eta_of(efficiency_fn, V, X, j)
+        eta = eta_of(efficiency_fn, V, X, j, voltage_fn)
         w = np.ones_like(j) if weights is None else np.asarray(weights, dtype=float)
         return cls(np.asarray(X, dtype=float), j, V, eta, w)
 
@@ -175,13 +178,18 @@ def polish_efficiency(
     def to_x(u):
         return bounds.xl + np.clip(u, 0.0, 1.0) * span
 
+    cache: dict[bytes, tuple] = {}  # SLSQP asks for objective and constraint at each u
+
     def evaluate(u):
-        x = to_x(u)[None, :]
-        V = np.asarray(voltage_fn(x, j), dtype=float)
-        eta = eta_of(efficiency_fn, V, x, j)[0]
-        dev = relative_deviation(V[0], V_set_V)
-        integral = float(np.sum(0.5 * np.diff(j) * (w[:-1] * eta[:-1] + w[1:] * eta[1:])))
-        return integral, dev, bool(np.all(np.isfinite(eta)))
+        key = np.asarray(u, dtype=float).tobytes()
+        if key not in cache:
+            x = to_x(u)[None, :]
+            V = np.asarray(voltage_fn(x, j), dtype=float)
+            eta = eta_of(efficiency_fn, V, x, j, voltage_fn)[0]
+            dev = relative_deviation(V[0], V_set_V)
+            integral = float(np.sum(0.5 * np.diff(j) * (w[:-1] * eta[:-1] + w[1:] * eta[1:])))
+            cache[key] = (integral, dev, bool(np.all(np.isfinite(eta))))
+        return cache[key]
 
     def feasible_value(u):
         integral, dev, ok = evaluate(u)
