@@ -17,6 +17,7 @@ from dmfcflow.strategy import DecisionBounds, Scenario, solve_strategy
 from dmfcflow.strategy.efficient import ScheduleEfficiencyProblem, reference_efficiency
 from dmfcflow.strategy.fronts import (
     RegularFrontProblem,
+    adaptive_front,
     nondominated,
     regular_front_nsga2,
     regular_front_scan,
@@ -224,6 +225,21 @@ def test_fronts_are_non_dominated():
             assert not dominates, (front.iloc[a], front.iloc[b])
     mask = nondominated([1.0, 2.0, 2.0, np.nan], [1.0, 0.5, 3.0, 9.0])
     assert mask.tolist() == [True, False, True, False]
+
+
+def test_adaptive_front_gives_the_analytic_best_per_adjustment_count():
+    j = SCEN.j_grid(41)
+    scan = GridScan.build(toy_voltage, toy_efficiency, BOUNDS, 5, j, np.ones_like(j))
+    front = adaptive_front(
+        scan, SCEN, toy_voltage, toy_efficiency, BOUNDS, max_adjustments=2, grid_points=5
+    )
+    assert front["n_adjustments"].tolist() == [0, 1, 2]
+    assert (front["status"] == "ok").all()
+    eta = front["mean_eta_pct"].to_numpy()
+    assert eta[0] == pytest.approx(100 * REGULAR_OPTIMUM, rel=1e-4)
+    assert eta[1] == pytest.approx(100 * ADAPTIVE_OPTIMUM, rel=1e-4)
+    assert np.all(np.diff(eta) >= -1e-9)  # an extra adjustment never costs efficiency
+    assert (front["max_abs_deviation_pct"] <= SCEN.band_pct + 1e-6).all()
 
 
 def steep_voltage(X, j):
