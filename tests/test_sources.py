@@ -80,3 +80,23 @@ def test_a_notebook_depends_on_the_imports_of_its_code_cells(tmp_path):
         "model/__init__.py",
         "model/quantities.py",
     }
+
+
+def test_multiline_indented_and_quoted_imports(tmp_path):
+    script = tmp_path / "job.py"
+    script.write_text(
+        '"""Usage:\n\nfrom dmfcflow.strategy.kinds import (  # quoted: parsed, harmless\n"""\n'
+        "from typing import TYPE_CHECKING\n"
+        "if TYPE_CHECKING:\n"
+        "    from dmfcflow.model.quantities import (\n"
+        "        label,\n"
+        "        unit,\n"
+        "    )\n"
+        "import dmfcflow.errors as errors\n"
+    )
+    assert _relative(package_sources(script)) == {
+        "__init__.py",
+        "errors.py",
+        "model/__init__.py",
+        "model/quantities.py",
+    }

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import ast
 import json
+import re
 from functools import cache
 from importlib.util import find_spec
 from pathlib import Path
@@ -38,16 +39,44 @@ def _code(path: Path) -> str:
     return "\n".join(lines)
 
 
-@cache
-def _imports(path: Path) -> frozenset[str]:
-    """Absolute names the file imports, with ``from a import b`` also giving ``a.b``."""
+# An import statement of the package at the start of a line (at any indentation, so
+# lazy imports inside functions and TYPE_CHECKING blocks count), up to the end of its
+# line or of its parenthesised name list.
+_IMPORT = re.compile(
+    rf"^[ \t]*(?:from[ \t]+{PACKAGE}[\w.]*[ \t]+import[ \t]*(?:\([^)]*\)|[^\n]*)"
+    rf"|import[ \t]+{PACKAGE}[^\n]*)",
+    re.MULTILINE,
+)
+
+
+def _import_names(nodes) -> set[str]:
     names: set[str] = set()
-    for node in ast.walk(ast.parse(_code(path), str(path))):
+    for node in nodes:
         if isinstance(node, ast.Import):
             names |= {alias.name for alias in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names.add(node.module)
             names |= {f"{node.module}.{alias.name}" for alias in node.names}
+    return names
+
+
+@cache
+def _imports(path: Path) -> frozenset[str]:
+    """Absolute names the file imports, with ``from a import b`` also giving ``a.b``.
+
+    Only the import statements found by ``_IMPORT`` are parsed (the workflow does this
+    for every script at parse time); where one of them does not parse on its own (an
+    import quoted in a string, say), the whole file is parsed instead."""
+    code = _code(path)
+    try:
+        nodes = [
+            node
+            for match in _IMPORT.finditer(code)
+            for node in ast.parse(match.group(0).strip()).body
+        ]
+    except SyntaxError:
+        nodes = list(ast.walk(ast.parse(code, str(path))))
+    names = _import_names(nodes)
     return frozenset(n for n in names if n == PACKAGE or n.startswith(PACKAGE + "."))
 
 
