@@ -305,3 +305,17 @@ def test_selection_ranks_only_strategies_that_hold_their_band_on_the_bench():
     out = select_strategy(unchecked, "p", "time_in_band_frac", "max")
     assert out["recommended"]["strategy"] == "adaptive_nominal"
     assert out["reason"].startswith("no plant check ran")
+
+
+def test_in_band_on_the_bench_means_over_the_whole_load_range():
+    """An infeasible strategy's sections (and so its plant check) may end below j_max:
+    a check in band up to there does not count as holding the band."""
+    from dmfcflow.strategy.plant import holds_band_on_plant
+
+    j = np.linspace(0.02, 0.06, 5)
+    assert holds_band_on_plant([5.0, -9.0, 3.0, 12.0, -19.9], j, 20.0, 0.06)
+    assert not holds_band_on_plant([5.0, -9.0, 3.0, 12.0, -20.1], j, 20.0, 0.06)
+    # in band, but checked only up to 0.0345 of 0.06 (sections end at the infeasible j)
+    assert not holds_band_on_plant([9.2, 5.0], [0.02, 0.0345], 20.0, 0.06)
+    # a point past the bench's limiting current (NaN) is not in band
+    assert not holds_band_on_plant([5.0, float("nan")], [0.02, 0.06], 20.0, 0.06)

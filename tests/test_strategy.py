@@ -401,7 +401,7 @@ def test_curves_and_plant_check():
     ok = check[~check["plant_limited"]]
     assert np.allclose(ok["deviation_plant_pct"] - ok["deviation_model_pct"], 0.006 / 0.3 * 100)
     assert check.loc[check["plant_limited"], "V_plant_V"].isna().all()
-    summary = plant_summary(check, BASE.band_pct).set_index("strategy")
+    summary = plant_summary(check, BASE.band_pct, BASE.j_max_A_cm2).set_index("strategy")
     j41 = BASE.j_grid(41)
     limited_points = sum(  # a switch point beyond 0.055 counts for both its sections
         int(

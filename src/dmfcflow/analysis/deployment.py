@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from dmfcflow.strategy.plant import holds_band_on_plant
 from dmfcflow.strategy.types import Strategy
 
 
@@ -26,13 +27,16 @@ def _settling(switches: pd.DataFrame, kind: str, algorithm: str) -> tuple[float,
     return float(moving[col].max()), " ".join(sorted(moving["variable"].unique()))
 
 
-def _plant(plant: pd.DataFrame, kind: str, algorithm: str) -> float:
-    """Largest |deviation| (%) on the bench; NaN if a point is past its limiting current."""
-    grp = plant[(plant["strategy"] == kind) & (plant["algorithm"] == algorithm)]
+def _plant(plant: pd.DataFrame, s: Strategy) -> tuple[float, float, bool]:
+    """Largest |deviation| (%) on the bench (NaN if a point is past its limiting
+    current), the largest checked j (A/cm2), and whether the band holds up to j_max."""
+    grp = plant[(plant["strategy"] == s.kind) & (plant["algorithm"] == s.algorithm)]
     dev = grp["deviation_plant_pct"].to_numpy(float)
-    if dev.size == 0 or not np.all(np.isfinite(dev)):
-        return float("nan")
-    return float(np.abs(dev).max())
+    if dev.size == 0:
+        return float("nan"), float("nan"), False
+    held = holds_band_on_plant(dev, grp["j_A_cm2"], s.scenario.band_pct, s.scenario.j_max_A_cm2)
+    worst = float(np.abs(dev).max()) if np.all(np.isfinite(dev)) else float("nan")
+    return worst, float(grp["j_A_cm2"].max()), held
 
 
 def deployment_table(
@@ -47,7 +51,7 @@ def deployment_table(
     rows = []
     for s in sorted(strategies, key=lambda s: s.sort_key):
         band = s.robustness.get("band_deviation_pct") or {}
-        plant_abs = _plant(plant, s.kind, s.algorithm)
+        plant_abs, plant_to, plant_held = _plant(plant, s)
         settle, moving = _settling(switches, s.kind, s.algorithm)
         row = {
             "strategy": s.kind,
@@ -62,7 +66,9 @@ def deployment_table(
             # how far inside the band the nominal model is held (percentage points)
             "robust_margin_pct": s.scenario.band_pct - s.deviation_pct.max_abs,
             "plant_max_abs_pct": plant_abs,
-            "plant_within_band": bool(np.isfinite(plant_abs) and plant_abs <= s.scenario.band_pct),
+            # in band on the bench over the whole load range (not only the covered part)
+            "plant_checked_to_A_cm2": plant_to,
+            "plant_within_band": plant_held,
             "max_switch_settling_s": settle,
             "moving_variables": moving,
         }

@@ -95,8 +95,22 @@ def plant_check(
     return pd.concat(frames, ignore_index=True)[list(PLANT_COLUMNS)]
 
 
-def plant_summary(check: pd.DataFrame, band_pct: float) -> pd.DataFrame:
-    """Per strategy and algorithm: predicted vs realised deviation range (%), band met."""
+def holds_band_on_plant(
+    deviation_pct: np.ndarray, j_A_cm2: np.ndarray, band_pct: float, j_max_A_cm2: float
+) -> bool:
+    """Whether the plant stays within ``band_pct`` over the whole load range: every
+    checked point finite and in band, and the check reaching ``j_max_A_cm2`` (an
+    infeasible strategy's sections, and so its check, may end below it)."""
+    dev = np.abs(np.asarray(deviation_pct, dtype=float))
+    j = np.asarray(j_A_cm2, dtype=float)
+    if dev.size == 0 or not np.all(np.isfinite(dev)):
+        return False
+    return bool(dev.max() <= band_pct and j.max() >= j_max_A_cm2 * (1.0 - 1e-9))
+
+
+def plant_summary(check: pd.DataFrame, band_pct: float, j_max_A_cm2: float) -> pd.DataFrame:
+    """Per strategy and algorithm: predicted vs realised deviation range (%), and whether
+    the band is met on the plant over the whole load range up to ``j_max_A_cm2``."""
     rows = []
     for (strategy, algorithm), grp in check.groupby(["strategy", "algorithm"], sort=True):
         model = deviation_summary(grp["deviation_model_pct"].to_numpy() / 100.0)
@@ -112,8 +126,9 @@ def plant_summary(check: pd.DataFrame, band_pct: float) -> pd.DataFrame:
                 "plant_max_pct": plant["max"],
                 "plant_max_abs_pct": plant["max_abs"],
                 "plant_limited_points": int(grp["plant_limited"].sum()),
-                "plant_within_band": bool(
-                    np.isfinite(plant["max_abs"]) and plant["max_abs"] <= band_pct
+                "plant_checked_to_A_cm2": float(grp["j_A_cm2"].max()),
+                "plant_within_band": holds_band_on_plant(
+                    grp["deviation_plant_pct"], grp["j_A_cm2"], band_pct, j_max_A_cm2
                 ),
                 "rms_mismatch_V": float(
                     np.sqrt(np.nanmean((grp["V_plant_V"] - grp["V_model_V"]) ** 2))

@@ -41,7 +41,7 @@ def scenario_summary(
     """Rows for one scenario: strategies (with certification gaps, plant check) and cases."""
     # an empty plant table: no plant configured for the data set (no plant columns)
     plant_rows = (
-        plant_summary(plant, scenario.band_pct)
+        plant_summary(plant, scenario.band_pct, scenario.j_max_A_cm2)
         if len(plant)
         else pd.DataFrame(columns=["strategy", "algorithm"])
     ).set_index(["strategy", "algorithm"])
