@@ -97,10 +97,13 @@ def _eligible(table: pd.DataFrame, require_plant_within_band: bool) -> tuple[pd.
     if len(held):
         return held, (
             f"{len(held)} of {len(table)} compared strategies hold their band in the "
-            "steady-state bench check; only those are ranked"
+            "steady-state bench check over the whole load range; only those are ranked"
         )
     if table["plant_max_abs_pct"].notna().any():
-        return table, "no compared strategy holds its band on the bench; all are ranked"
+        return table, (
+            "no compared strategy holds its band in the steady-state bench check over the "
+            "whole load range; all are ranked"
+        )
     return table, "no plant check ran for this data set; all compared strategies are ranked"
 
 
