@@ -121,6 +121,17 @@ def copy_repo(dest: Path) -> Path:
     return dest
 
 
+def host_snakefile(snakefile: Path, prefix: str = "") -> str:
+    """A host workflow's Snakefile that uses dmfcflow through Snakemake's ``module``
+    directive (with ``prefix:`` when given), every rule as ``dmfc_*``."""
+    prefix_line = f'    prefix:\n        "{prefix}"\n' if prefix else ""
+    return (
+        'configfile: "config/config.yaml"\n\n\n'
+        f'module dmfcflow:\n    snakefile:\n        "{snakefile}"\n    config:\n        config\n'
+        f"{prefix_line}\n\nuse rule * from dmfcflow as dmfc_*\n"
+    )
+
+
 def snakemake(cwd: Path, *args: str, check: bool = True, cores: bool = True):
     """``python -m snakemake [-c2] ARGS`` in ``cwd``; raises with the log tail on failure."""
     import subprocess

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import copy_repo, snakemake
+from conftest import copy_repo, host_snakefile, snakemake
 
 from dmfcflow.cli import main
 from dmfcflow.data.raw_summary import summarize
@@ -84,29 +84,12 @@ def test_other_raw_data_stop_before_any_job(repo, tmp_path):
         shutil.rmtree(results)
 
 
-HOST_SNAKEFILE = """\
-configfile: "config/config.yaml"
-
-
-module dmfcflow:
-    snakefile:
-        "{snakefile}"
-    config:
-        config
-    prefix:
-        "dmfc"
-
-
-use rule * from dmfcflow as dmfc_*
-"""
-
-
 def test_a_module_with_prefix_checks_its_own_results_folder(repo, tmp_path):
     host = tmp_path / "host"
     host.mkdir()
     for name in ("config", "data"):
         shutil.copytree(repo / name, host / name)
-    (host / "Snakefile").write_text(HOST_SNAKEFILE.format(snakefile=repo / "Snakefile"))
+    (host / "Snakefile").write_text(host_snakefile(repo / "Snakefile", prefix="dmfc"))
     (host / "data/raw/hfr.csv").unlink()  # other data than the stamp's
     (host / "results").mkdir()
     _stamp_of_the_shipped_data(host / "results", repo)  # not the module's folder

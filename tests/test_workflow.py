@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import ROOT, copy_repo
+from conftest import ROOT, copy_repo, host_snakefile
 from conftest import snakemake as _snakemake
 from test_notebooks import notebook_parameters
 
@@ -188,22 +188,32 @@ def test_published_coefficients_give_a_readable_infeasible_result(tmp_path):
     assert "cannot be met at j = 0.02 A/cm2" in result["message"]
 
 
-def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, tmp_path):
-    first, _ = run_dirs
-    text = (first / "config/config.yaml").read_text()
-    old = "tight_band: {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 15.0}"
+def _dry_run_after_edit(d, tmp_path, old: str, new: str) -> tuple[set[str], dict[str, int]]:
+    """The scenarios and the job count per rule that `snakemake -n` plans in ``d`` after
+    ``old`` is replaced by ``new`` in the config (an overlay --configfile)."""
+    text = (d / "config/config.yaml").read_text()
     assert old in text
     edited = tmp_path / "edited.yaml"
-    edited.write_text(text.replace(old, old.replace("15.0", "14.0")))
-    out = _snakemake(first, "-n", "--configfile", str(edited)).stdout
+    edited.write_text(text.replace(old, new))
+    out = _snakemake(d, "-n", "--configfile", str(edited)).stdout
     scenarios = {
         w.split("scenario=")[1].split(",")[0]
         for w in out.splitlines()
         if "wildcards:" in w and "scenario=" in w
     }
-    assert scenarios == {"tight_band"}
     stats = out[out.index("Job stats") :].split("total")[0]
-    rules = {line.split()[0] for line in stats.splitlines()[3:] if line.strip()}
+    counts = {
+        line.split()[0]: int(line.split()[1]) for line in stats.splitlines()[3:] if line.strip()
+    }
+    return scenarios, counts
+
+
+def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, tmp_path):
+    first, _ = run_dirs
+    old = "tight_band: {V_set_V: 0.30, j_min_A_cm2: 0.02, j_max_A_cm2: 0.06, band_pct: 15.0}"
+    scenarios, counts = _dry_run_after_edit(first, tmp_path, old, old.replace("15.0", "14.0"))
+    assert scenarios == {"tight_band"}
+    rules = set(counts)
     aggregates = {
         "audit_printed_coefficients",
         "analysis_objectives",
@@ -235,16 +245,9 @@ def test_editing_one_load_profile_reruns_only_the_load_cycles_and_what_reads_the
     run_dirs, tmp_path
 ):
     first, _ = run_dirs
-    text = (first / "config/config.yaml").read_text()
     old = "pulses: {kind: pulses, dt_s: 2.0, duration_s: 3600.0, mean_dwell_s: 300.0, seed: 7}"
-    assert old in text
-    edited = tmp_path / "edited.yaml"
-    edited.write_text(text.replace(old, old.replace("seed: 7", "seed: 8")))
-    out = _snakemake(first, "-n", "--configfile", str(edited)).stdout
-    stats = out[out.index("Job stats") :].split("total")[0]
-    counts = {
-        line.split()[0]: int(line.split()[1]) for line in stats.splitlines()[3:] if line.strip()
-    }
+    _, counts = _dry_run_after_edit(first, tmp_path, old, old.replace("seed: 7", "seed: 8"))
+    text = (first / "config/config.yaml").read_text()
     scenarios = len(yaml.safe_load(text)["scenarios"])
     # every scenario plays every profile; the solves, schedules and lifetimes stay
     assert counts == {
@@ -281,21 +284,6 @@ def test_forced_rerun_rewrites_identical_bytes(run):
     _snakemake(d, "--touch")  # the rewritten files are newer: mark the rest up to date again
 
 
-HOST_SNAKEFILE = """\
-configfile: "config/config.yaml"
-
-
-module dmfcflow:
-    snakefile:
-        "{snakefile}"
-    config:
-        config
-{prefix}
-
-use rule * from dmfcflow as dmfc_*
-"""
-
-
 @pytest.mark.parametrize("prefix", ["", "dmfc"])
 def test_workflow_runs_as_a_module_of_another_workflow(run, tmp_path, prefix):
     """A host workflow uses dmfcflow through `module` (with and without `prefix:`) and
@@ -305,9 +293,7 @@ def test_workflow_runs_as_a_module_of_another_workflow(run, tmp_path, prefix):
     host.mkdir()
     for name in ("config", "data"):
         shutil.copytree(d / name, host / name)
-    prefix_line = f'    prefix:\n        "{prefix}"' if prefix else ""
-    snakefile = HOST_SNAKEFILE.format(snakefile=d / "Snakefile", prefix=prefix_line)
-    (host / "Snakefile").write_text(snakefile)
+    (host / "Snakefile").write_text(host_snakefile(d / "Snakefile", prefix))
     target = f"{prefix}/results/summary.json" if prefix else "results/summary.json"
     _snakemake(host, target)
     assert (host / target).read_bytes() == (d / "results/summary.json").read_bytes()
