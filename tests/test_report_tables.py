@@ -231,6 +231,12 @@ def test_scenario_headlines():
     )
     assert lines[4] == "- adaptive (PSO): max |deviation| — %, 0 adjustment(s), infeasible"
     assert lines[-1] == "- certification against the grid reference: all targets met"
+    na = views.scenario_headlines(
+        "paper_baseline", {**SCENARIO, "certification": {"all_targets_met": None}}
+    )
+    assert na.splitlines()[-1].endswith(
+        "not applicable: the reference is infeasible too (coverage compared)"
+    )
 
 
 def test_schedule_table_shows_set_points_with_units():

@@ -615,3 +615,15 @@ def test_one_solve_entry_point_over_the_kind():
         solve_strategy("adaptive", BASE, toy_window, BOUNDS, "PSO", **opts)
     with pytest.raises(StrategyError, match="kind must be one of regular, adaptive"):
         solve_strategy("hybrid", BASE, toy_window, BOUNDS, "PSO", **opts)
+
+
+def test_certification_is_not_applicable_when_the_reference_is_infeasible_too():
+    from dmfcflow.strategy.reference import targets_met
+
+    ok = {"regular": {"within_tolerance": True}, "adaptive": {"minimal": True}}
+    both_infeasible = {"regular": {"within_tolerance": True}, "adaptive": {"minimal": None}}
+    missed = {"regular": {"within_tolerance": False}, "adaptive": {"minimal": None}}
+    assert targets_met({"GA": ok, "PSO": ok}) is True
+    # nothing to certify the adjustment count against: not "all targets met"
+    assert targets_met({"GA": ok, "PSO": both_infeasible}) is None
+    assert targets_met({"GA": missed, "PSO": both_infeasible}) is False

@@ -213,7 +213,15 @@ def scenario_headlines(name: str, s: dict) -> str:
     cert = s.get("certification", {})
     met = cert.get("all_targets_met")
     lines.append(
-        f"- certification against the grid reference: "
-        f"{'all targets met' if met else 'targets NOT met' if met is False else 'not run'}"
+        "- certification against the grid reference: "
+        + (
+            "all targets met"
+            if met
+            else "targets NOT met"
+            if met is False
+            else "not applicable: the reference is infeasible too (coverage compared)"
+            if "all_targets_met" in cert
+            else "not run"
+        )
     )
     return "\n".join(lines)

@@ -348,14 +348,25 @@ def certify(
         "tolerance_rel": tolerance_rel,
         "reference": {"regular": ref_regular.to_json(), "adaptive": ref_adaptive.to_json()},
         "algorithms": algos,
-        "all_targets_met": bool(
-            all(
-                e.get("regular", {}).get("within_tolerance", True)
-                and e.get("adaptive", {}).get("minimal") is not False
-                for e in algos.values()
-            )
-        ),
+        "all_targets_met": targets_met(algos),
     }
+
+
+def targets_met(algorithms: dict) -> bool | None:
+    """False when any algorithm misses a target; None (not applicable) when none misses
+    one but an adaptive strategy and its reference are both infeasible, so there is no
+    adjustment count to certify (their coverage is compared instead); else True."""
+    verdicts = [
+        verdict
+        for entry in algorithms.values()
+        for verdict in (
+            entry["regular"]["within_tolerance"] if "regular" in entry else True,
+            entry["adaptive"]["minimal"] if "adaptive" in entry else True,
+        )
+    ]
+    if False in verdicts:
+        return False
+    return None if None in verdicts else True
 
 
 def certified_max_abs_pct(strategy: Strategy) -> float:
