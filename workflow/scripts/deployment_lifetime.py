@@ -12,7 +12,7 @@ from dmfcflow.report.plotting import savefig
 from dmfcflow.strategy import Strategy, model_voltage_fn, solve_strategy
 from dmfcflow.strategy.deployment_figures import plot_lifetime
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
-from dmfcflow.strategy.robust import finish, load_uncertainty, robust_voltage_fn
+from dmfcflow.strategy.robust import finish, job_uncertainty, robust_voltage_fn
 from dmfcflow.workflow_support import run, write_csv, write_json
 
 REPLANNED_KIND = "adaptive"
@@ -23,11 +23,7 @@ def main(snakemake):
     scenario, bounds = scenario_and_bounds(snakemake.wildcards.scenario, p.scenario, p.bounds)
     coefficients = load_coefficients(snakemake.input.coefficients)
     nominal = model_voltage_fn(coefficients)
-    unc = None
-    if "ensemble" in snakemake.input.keys():
-        unc = load_uncertainty(
-            snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
-        )
+    unc = job_uncertainty(dict(snakemake.input.items()), p.robustness["confidence"])
 
     def band_fn(X, j):
         if unc is None:

@@ -9,7 +9,7 @@ from dmfcflow.strategy import Strategy, model_voltage_fn
 from dmfcflow.strategy.actuators import Actuators, switch_table
 from dmfcflow.strategy.deployment_figures import plot_schedules
 from dmfcflow.strategy.io import load_coefficients
-from dmfcflow.strategy.robust import band_rows, load_uncertainty
+from dmfcflow.strategy.robust import band_rows, job_uncertainty
 from dmfcflow.strategy.schedule import build_schedule, write_schedule
 from dmfcflow.workflow_support import run, write_csv
 
@@ -17,11 +17,7 @@ from dmfcflow.workflow_support import run, write_csv
 def main(snakemake):
     p = snakemake.params
     nominal = model_voltage_fn(load_coefficients(snakemake.input.coefficients))
-    unc = None
-    if "ensemble" in snakemake.input.keys():
-        unc = load_uncertainty(
-            snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
-        )
+    unc = job_uncertainty(dict(snakemake.input.items()), p.robustness["confidence"])
     actuators = Actuators.from_mapping(p.actuators)
     strategies = {Path(f).stem: Strategy.from_json(f) for f in snakemake.input.strategies}
     schedules, switches, bands = {}, [], []

@@ -15,7 +15,7 @@ from dmfcflow.strategy import (
 )
 from dmfcflow.strategy.efficient import certify_efficiency_documents, efficiency_setup
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
-from dmfcflow.strategy.robust import load_uncertainty, robust_voltage_fn
+from dmfcflow.strategy.robust import job_uncertainty, robust_voltage_fn
 from dmfcflow.workflow_support import run, write_json
 
 
@@ -24,11 +24,9 @@ def main(snakemake):
     scenario, bounds = scenario_and_bounds(snakemake.wildcards.scenario, p.scenario, p.bounds)
     coefficients = load_coefficients(snakemake.input.coefficients)
     nominal = voltage_fn = model_voltage_fn(coefficients)
-    if "ensemble" in snakemake.input.keys():
+    unc = job_uncertainty(dict(snakemake.input.items()), p.robustness["confidence"])
+    if unc is not None:
         # the regular and adaptive kinds are robust: certify them on the same band
-        unc = load_uncertainty(
-            snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
-        )
         voltage_fn = robust_voltage_fn(voltage_fn, unc, scenario.V_set_V)
     regular = {s.algorithm: s for s in map(Strategy.from_json, snakemake.input.regular)}
     adaptive = {s.algorithm: s for s in map(Strategy.from_json, snakemake.input.adaptive)}

@@ -11,7 +11,7 @@ from dmfcflow.strategy import model_voltage_fn, solve_strategy
 from dmfcflow.strategy.efficient import efficiency_setup
 from dmfcflow.strategy.io import coefficients_digest, load_coefficients, scenario_and_bounds
 from dmfcflow.strategy.kinds import kind_spec
-from dmfcflow.strategy.robust import finish, load_uncertainty, robust_voltage_fn
+from dmfcflow.strategy.robust import finish, job_uncertainty, robust_voltage_fn
 from dmfcflow.workflow_support import run, write_json
 
 
@@ -21,11 +21,7 @@ def main(snakemake):
     scenario, bounds = scenario_and_bounds(w.scenario, p.scenario, p.bounds)
     coefficients = load_coefficients(snakemake.input.coefficients)
     nominal = model_voltage_fn(coefficients)
-    unc = None
-    if "ensemble" in snakemake.input.keys():
-        unc = load_uncertainty(
-            snakemake.input.ensemble, snakemake.input.mismatch, p.robustness["confidence"]
-        )
+    unc = job_uncertainty(dict(snakemake.input.items()), p.robustness["confidence"])
     robust = unc is not None and kind_spec(w.kind).robust
     voltage_fn = robust_voltage_fn(nominal, unc, scenario.V_set_V) if robust else nominal
     objective = {}

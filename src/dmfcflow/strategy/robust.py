@@ -183,6 +183,15 @@ def band_rows(strategy: Strategy, nominal: VoltageFn, unc: Uncertainty, j_grid) 
     return rows
 
 
+def job_uncertainty(inputs: dict, confidence: float) -> Uncertainty | None:
+    """The :class:`Uncertainty` of a job's named inputs ``ensemble`` and ``mismatch``
+    (declared where the strategies are robust, workflow/rules/common.smk); None without
+    them (nominal coefficients or a manual ``margin_pct``)."""
+    if "ensemble" not in inputs:
+        return None
+    return load_uncertainty(inputs["ensemble"], inputs["mismatch"], confidence)
+
+
 def load_uncertainty(ensemble_path, mismatch_path, confidence: float) -> Uncertainty:
     """The :class:`Uncertainty` of an ``ensemble.csv`` and a ``mismatch.json`` (fit stage)."""
     import json
