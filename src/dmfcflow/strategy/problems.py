@@ -47,6 +47,7 @@ def model_voltage_fn(p: ModelParameters) -> VoltageFn:
         return voltage_grid(X, j_A_cm2, p)
 
     voltage_fn.__name__ = f"model[{p.name}]"
+    voltage_fn.parameters = p  # lets the robust band stack it with the ensemble
     return voltage_fn
 
 

@@ -18,6 +18,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from dmfcflow.strategy.adaptive import adaptive_strategy
+from dmfcflow.strategy.lockstep import lockstep_nelder_mead
 from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
@@ -105,34 +106,40 @@ def reference_regular(
     return dataclasses.replace(strategy, message=message)
 
 
+#: Nelder-Mead options of the minimax polish (scipy's names).
+NM_OPTIONS = {"xatol": 1e-9, "fatol": 1e-9, "maxiter": 4000}
+
+
 def polish_minimax(problem: RegularProblem, bounds: DecisionBounds, starts, slsqp: bool = True):
     """Local polishing of ``max |V - V_set| / V_set`` (%) on ``problem``'s grid.
 
     From each start (operating points, (4,)): bounded Nelder-Mead, then SLSQP on the
-    epigraph form. Returns the best ``(x, max_abs_pct)``; deterministic.
+    epigraph form. Returns the best ``(x, max_abs_pct)``; deterministic. The Nelder-Mead
+    runs of all starts go in lockstep (:mod:`dmfcflow.strategy.lockstep`), each request
+    of all of them evaluated in one call of the voltage function; every run takes the
+    path scipy's ``minimize(method="Nelder-Mead")`` takes from its start alone.
     """
     span = bounds.xu - bounds.xl
 
     def to_x(u):
         return bounds.xl + np.clip(u, 0.0, 1.0) * span
 
-    def objective(u):
-        w, n = problem.evaluate_points(to_x(u)[None, :])
-        return float(w[0]) if n[0] == 0 else 1e6
+    def objectives(U):
+        w, n = problem.evaluate_points(to_x(U))
+        return np.where(n == 0, w, 1e6)
 
+    def objective(u):
+        return float(objectives(np.asarray(u)[None, :])[0])
+
+    U0 = [(np.asarray(x0, dtype=float) - bounds.xl) / span for x0 in starts]
+    if not U0:
+        return None, np.inf
+    F0 = objectives(np.array(U0))
+    runs = lockstep_nelder_mead(objectives, U0, np.zeros(4), np.ones(4), **NM_OPTIONS)
     best_x, best_f = None, np.inf
-    for x0 in starts:
-        u0 = (np.asarray(x0, dtype=float) - bounds.xl) / span
-        f0 = objective(u0)
+    for u0, f0, nm in zip(U0, F0, runs, strict=True):
         if f0 < best_f:
-            best_f, best_x = f0, to_x(u0)
-        nm = minimize(
-            objective,
-            u0,
-            method="Nelder-Mead",
-            bounds=[(0.0, 1.0)] * 4,
-            options={"xatol": 1e-9, "fatol": 1e-9, "maxiter": 4000},
-        )
+            best_f, best_x = float(f0), to_x(u0)
         u1 = np.clip(nm.x, 0.0, 1.0)
         if slsqp:
             u1 = _slsqp_epigraph(problem, to_x, u1, objective(u1))
@@ -143,13 +150,23 @@ def polish_minimax(problem: RegularProblem, bounds: DecisionBounds, starts, slsq
 
 
 def _slsqp_epigraph(problem: RegularProblem, to_x, u0, f0):
-    """SLSQP on ``min t s.t. t - |dev_i| >= 0`` (two smooth sets); returns the better u."""
+    """SLSQP on ``min t s.t. t - |dev_i| >= 0`` (two smooth sets); returns the better u.
+
+    Both constraint sets are the same deviations: each point's deviations (%) are
+    computed once and shared (the finite differences of both sets step to the same
+    points).
+    """
     V_set = problem.scenario.V_set_V
+    cache: dict[bytes, np.ndarray] = {}
 
     def dev(z):
-        V = problem.voltage_fn(to_x(z[:4])[None, :], problem.j_grid)[0]
-        d = relative_deviation(V, V_set) * 100.0
-        return np.where(np.isfinite(d), d, 1e6)
+        u = np.ascontiguousarray(z[:4], dtype=float)
+        key = u.tobytes()
+        if key not in cache:
+            V = problem.voltage_fn(to_x(u)[None, :], problem.j_grid)[0]
+            d = relative_deviation(V, V_set) * 100.0
+            cache[key] = np.where(np.isfinite(d), d, 1e6)
+        return cache[key]
 
     z0 = np.append(u0, f0)
     res = minimize(

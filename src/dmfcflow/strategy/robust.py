@@ -51,6 +51,30 @@ def ensemble_voltage(X, j_A_cm2, members: list[ModelParameters]) -> np.ndarray:
     return voltage_grid(X[None, :, :], j_A_cm2, StackedParameters.of(members))
 
 
+def quantile_pair(a, q_lo: float, q_hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """``np.quantile(a, [q_lo, q_hi], axis=0)`` (linear, Hyndman-Fan 7) from one sort.
+
+    The same interpolation as numpy's (``_lerp``: ``a + (b - a) g``, or ``b - (b - a)(1 -
+    g)`` for ``g >= 0.5``), so the numbers are identical, without numpy's per-call
+    set-up. Slices holding NaN are NaN (numpy: the NaN sorted last).
+    """
+    a = np.sort(np.asarray(a, dtype=float), axis=0)
+    n = a.shape[0]
+    virtual = (n - 1) * np.array([q_lo, q_hi], dtype=float)
+    out = []
+    for v in virtual:
+        i = int(np.floor(v))
+        if v >= n - 1:
+            out.append(a[-1])
+            continue
+        g = float(v - np.floor(v))
+        lo, hi = a[i], a[i + 1]
+        diff = hi - lo
+        out.append(hi - diff * (1.0 - g) if g >= 0.5 else lo + diff * g)
+    nan = np.isnan(a[-1])
+    return tuple(np.where(nan, a[-1], r) for r in out)
+
+
 @dataclass(frozen=True)
 class Uncertainty:
     """The ensemble (around ``fitted``), the mismatch ``mismatch_V`` (V) and the level q."""
@@ -60,17 +84,37 @@ class Uncertainty:
     mismatch_V: float
     confidence: float
 
+    def _stack(self, nominal: ModelParameters | None) -> StackedParameters:
+        """``[nominal,] fitted, *members`` as one stacked set (cached per nominal set)."""
+        cache = self.__dict__.setdefault("_stacks", {})
+        key = id(nominal)
+        if key not in cache:
+            head = [] if nominal is None else [nominal]
+            cache[key] = (nominal, StackedParameters.of([*head, self.fitted, *self.members]))
+        return cache[key][1]
+
     def band(self, X, j_A_cm2, nominal: VoltageFn) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(V_nom, V_lo, V_hi), each (n, m), of the prediction band at X (n, 4), j (m,)."""
+        """(V_nom, V_lo, V_hi), each (n, m), of the prediction band at X (n, 4), j (m,).
+
+        One model call for the nominal model (when it is :func:`model_voltage_fn`'s, which
+        carries its ``parameters``), the fitted set and every member at all points at once.
+        """
         X = np.atleast_2d(np.asarray(X, dtype=float))
         j = np.asarray(j_A_cm2, dtype=float)
-        V_nom = np.asarray(nominal(X, j), dtype=float)
-        spread = ensemble_voltage(X, j, list(self.members)) - voltage_grid(X, j, self.fitted)
+        p_nominal = getattr(nominal, "parameters", None)
+        if not isinstance(p_nominal, ModelParameters):
+            p_nominal = None
+        V = voltage_grid(X[None, :, :], j, self._stack(p_nominal))
+        if p_nominal is None:
+            V_nom = np.asarray(nominal(X, j), dtype=float)
+        else:
+            V_nom, V = V[0], V[1:]
+        spread = V[1:] - V[0]
         q = self.confidence
         with np.errstate(invalid="ignore"):
-            lo, hi = np.quantile(spread, [(1.0 - q) / 2.0, (1.0 + q) / 2.0], axis=0)
+            lo, hi = quantile_pair(spread, (1.0 - q) / 2.0, (1.0 + q) / 2.0)
         # a member past its limiting current makes the band undefined there
-        undefined = np.any(~np.isfinite(spread), axis=0)
+        undefined = ~np.all(np.isfinite(spread), axis=0)
         lo = np.where(undefined, np.nan, lo)
         hi = np.where(undefined, np.nan, hi)
         return V_nom, V_nom + lo - self.mismatch_V, V_nom + hi + self.mismatch_V
