@@ -197,7 +197,11 @@ class RegularProblem(Problem):
     def evaluate_points(self, X):
         """(max |deviation| in %, number of NaN points) for operating points X (n, 4)."""
         X = self.decision(X)
-        V = np.asarray(self.voltage_fn(X, self.j_grid), dtype=float)
+        return self.score_voltages(self.voltage_fn(X, self.j_grid))
+
+    def score_voltages(self, V):
+        """(max |deviation| in %, number of NaN points) of voltages V (n, m) on the grid."""
+        V = np.asarray(V, dtype=float)
         dev = np.abs(relative_deviation(V, self.scenario.V_set_V)) * 100.0
         n_nan = np.sum(~np.isfinite(dev), axis=1).astype(float)
         with np.errstate(invalid="ignore"):

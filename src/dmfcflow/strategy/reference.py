@@ -42,10 +42,35 @@ def candidate_grid(bounds: DecisionBounds, n_points: int) -> np.ndarray:
     return np.stack([g.ravel() for g in mesh], axis=1)
 
 
-def _batched_voltage(voltage_fn: VoltageFn, X, j, batch: int = 4096):
+#: Candidates per model call on the grid: blocks this small keep the ensemble's
+#: (members x candidates x j) temporaries in the CPU cache (faster than larger blocks).
+GRID_BATCH = 256
+
+_GRID_MEMO: dict = {}
+
+
+def _batched_voltage(voltage_fn: VoltageFn, X, j, batch: int = GRID_BATCH):
     return np.concatenate(
         [np.asarray(voltage_fn(X[i : i + batch], j)) for i in range(0, len(X), batch)]
     )
+
+
+def grid_voltages(voltage_fn: VoltageFn, bounds: DecisionBounds, grid_points: int, j):
+    """The candidate grid X (N, 4) and its voltages V (N, m) on ``j`` (read-only).
+
+    The regular and the adaptive reference of a job search the same grid on the same
+    voltage function: the last grid is kept, so the second reference reuses it.
+    """
+    j = np.asarray(j, dtype=float)
+    key = (bounds.xl.tobytes(), bounds.xu.tobytes(), int(grid_points), j.tobytes())
+    last = _GRID_MEMO.get("last")
+    if last is not None and last[0] is voltage_fn and last[1] == key:
+        return last[2], last[3]
+    X = candidate_grid(bounds, grid_points)
+    V = _batched_voltage(voltage_fn, X, j)
+    V.setflags(write=False)
+    _GRID_MEMO["last"] = (voltage_fn, key, X, V)
+    return X, V
 
 
 def reference_regular(
@@ -65,14 +90,8 @@ def reference_regular(
     """
     j = scenario.j_grid(j_grid_points)
     problem = RegularProblem(scenario, voltage_fn, bounds, j)
-    X = candidate_grid(bounds, grid_points)
-    worst, n_nan = [], []
-    for i in range(0, len(X), 4096):
-        w, n = problem.evaluate_points(X[i : i + 4096])
-        worst.append(w)
-        n_nan.append(n)
-    worst = np.concatenate(worst)
-    n_nan = np.concatenate(n_nan)
+    X, V = grid_voltages(voltage_fn, bounds, grid_points, j)
+    worst, n_nan = problem.score_voltages(V)  # the grid lies within the bounds
     feasible = n_nan == 0
     search = {"grid_points_per_axis": int(grid_points), "n_candidates": int(len(X))}
     provenance = Provenance(coefficients_sha256, None)
@@ -253,8 +272,7 @@ def reference_adaptive(
     stays optimal for the count; this schedule is the reference.
     """
     j = scenario.j_grid(j_grid_points)
-    X = candidate_grid(bounds, grid_points)
-    V = _batched_voltage(voltage_fn, X, j)
+    X, V = grid_voltages(voltage_fn, bounds, grid_points, j)
     inband = in_band_matrix(scenario, V)
 
     def tie_score(c, i0, i1):
