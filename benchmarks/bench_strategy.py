@@ -1,10 +1,21 @@
-"""Benchmark of the strategy stage (issue 6 speed targets).
+"""Benchmark of the strategy stage (issue 6 and issue 16 speed targets).
 
 Targets: one regular GA solve <= 5 s; all default scenarios x both algorithms x both
-strategies <= 60 s on 2 cores. Run from the repository root::
+strategies <= 60 s on 2 cores (issue 6); all solves of the shipped config <= 6 s in one
+process and the certification <= 3 s per scenario (issue 16). Run from the repository
+root::
 
     python benchmarks/bench_strategy.py [--coefficients results/model/coefficients.csv]
                                         [--processes 2] [--config config/config.yaml]
+    python benchmarks/bench_strategy.py --results results --processes 1 --certify
+
+The default mode solves every scenario on the nominal model (the machine reference of
+``bench_workflow.py``). ``--results DIR`` solves as the workflow's ``strategy_solve``
+jobs do, from a finished run's DIR: the robust kinds on the prediction band
+(``fit/ensemble.csv``, ``fit/mismatch.json``), ``objective: efficiency`` scenarios with
+the crossover model (``fit/crossover.json``), the decision bounds collapsed onto factors
+constant in the data. ``--certify`` then times each scenario's certification
+(``strategy_certify``: references and gaps) on those solves.
 
 Without a coefficient table (before the fit has run) it uses the printed set with k4
 raised by 0.4 V, a stand-in whose curves are in the right voltage range (not physical).
@@ -26,6 +37,7 @@ from dmfcflow.strategy import (
     KINDS,
     DecisionBounds,
     Scenario,
+    certify,
     model_voltage_fn,
     reference_adaptive,
     reference_regular,
@@ -60,11 +72,15 @@ def _job(args):
         restarts=opt.get("restarts", 0),
         **weights,
     )
+    return _record(kind, name, algorithm, time.perf_counter() - t0, res)
+
+
+def _record(kind, name, algorithm, seconds, res) -> dict:
     return {
         "kind": kind,
         "scenario": name,
         "algorithm": algorithm,
-        "seconds": time.perf_counter() - t0,
+        "seconds": seconds,
         "status": res.status,
         "deviation_pct": res.deviation_pct.to_json(),
         "n_adjustments": res.n_adjustments,
@@ -72,13 +88,203 @@ def _job(args):
     }
 
 
+class WorkflowJobs:
+    """The workflow's strategy jobs (workflow/scripts/strategy_solve.py and
+    strategy_certify.py) on plain data: the config and a finished run's results."""
+
+    def __init__(self, config: dict, results: str):
+        from dmfcflow.data import availability
+
+        self.config = config
+        self.results = Path(results)
+        fit = config["fit"]
+        constant = availability.constant_factors(config["raw_dir"], fit["train_purposes"])
+        self.bounds = DecisionBounds.from_mapping(
+            availability.collapse_bounds(config["bounds"], constant)
+        )
+
+    def setup(self, name: str):
+        """Scenario, nominal model, uncertainty (None for a manual margin), objective
+        settings and the coefficients' digest."""
+        from dmfcflow.strategy.io import coefficients_digest, load_coefficients
+        from dmfcflow.strategy.robust import load_uncertainty
+
+        spec = self.config["scenarios"][name]
+        scenario = Scenario.from_mapping(name, spec)
+        p = load_coefficients(self.results / "model/coefficients.csv")
+        nominal = model_voltage_fn(p)
+        unc = None
+        if not spec.get("margin_pct", 0.0) > 0:
+            unc = load_uncertainty(
+                self.results / "fit/ensemble.csv",
+                self.results / "fit/mismatch.json",
+                self.config["robustness"]["confidence"],
+            )
+        settings = {}
+        if spec.get("objective") == "efficiency":
+            objectives = self.config.get("objectives", {})
+            settings = {
+                "LHV_kJ_mol": self.config["efficiency"]["LHV_kJ_mol"],
+                "load_weighting": spec.get(
+                    "load_weighting", objectives.get("load_weighting", "uniform")
+                ),
+                "reference_grid_points": self.config["optimisation"]["reference_grid_points"],
+                "max_sections": objectives.get("max_sections", 4),
+            }
+        return scenario, nominal, unc, settings, coefficients_digest(p)
+
+    def solve(self, args) -> tuple[dict, dict]:
+        """One strategy_solve job ``(scenario, kind, algorithm)``: (timing record, JSON)."""
+        from dmfcflow.strategy.efficient import efficiency_setup
+        from dmfcflow.strategy.kinds import kind_spec
+        from dmfcflow.strategy.robust import finish, robust_voltage_fn
+
+        name, kind, algorithm = args
+        opt = self.config["optimisation"]
+        t0 = time.perf_counter()
+        scenario, nominal, unc, settings, digest = self.setup(name)
+        robust = unc is not None and kind_spec(kind).robust
+        fn = robust_voltage_fn(nominal, unc, scenario.V_set_V) if robust else nominal
+        objective = {}
+        if settings:
+            objective = efficiency_setup(
+                kind,
+                scenario,
+                nominal,
+                self.bounds,
+                self.results / "fit/crossover.json",
+                settings,
+                opt["j_grid_points"],
+                band_voltage_fn=fn,
+            )
+        weights = {k: opt[k] for k in ("w1", "w2")} if kind != "regular" else {}
+        adjustable = None
+        if kind != "regular":
+            actuators = self.config["actuators"].items()
+            adjustable = [k for k, a in actuators if a["adjustable"]]
+        strategy = solve_strategy(
+            kind,
+            scenario,
+            fn,
+            self.bounds,
+            algorithm,
+            **{k: opt[k] for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts")},
+            **weights,
+            adjustable=adjustable,
+            **objective,
+            coefficients_sha256=digest,
+        )
+        strategy = finish(strategy, kind, nominal, unc, robust)
+        record = _record(kind, name, algorithm, time.perf_counter() - t0, strategy)
+        return record, strategy.to_json()
+
+    def certify(self, name: str, documents: dict) -> tuple[float, dict]:
+        """The strategy_certify job of scenario ``name`` on its solved ``documents``
+        (``{(kind, algorithm): JSON}``): (seconds, certification document)."""
+        from dmfcflow.strategy import Strategy
+        from dmfcflow.strategy.efficient import certify_efficiency_documents, efficiency_setup
+        from dmfcflow.strategy.robust import robust_voltage_fn
+
+        opt = self.config["optimisation"]
+        t0 = time.perf_counter()
+        scenario, nominal, unc, settings, digest = self.setup(name)
+        fn = robust_voltage_fn(nominal, unc, scenario.V_set_V) if unc is not None else nominal
+        found = {
+            kind: {a: Strategy.from_json(d) for (k, a), d in documents.items() if k == kind}
+            for kind in ("regular", "adaptive")
+        }
+        grid = dict(
+            j_grid_points=opt["j_grid_points"],
+            grid_points=opt["reference_grid_points"],
+            coefficients_sha256=digest,
+        )
+        if settings:
+            setup = efficiency_setup(
+                "regular",
+                scenario,
+                nominal,
+                self.bounds,
+                self.results / "fit/crossover.json",
+                settings,
+                opt["j_grid_points"],
+            )["efficiency"]
+            result = certify_efficiency_documents(
+                scenario,
+                fn,
+                self.bounds,
+                setup,
+                found["regular"],
+                found["adaptive"],
+                grid,
+                settings,
+                opt["tolerance_rel"],
+            )
+        else:
+            ref_regular = reference_regular(scenario, fn, self.bounds, **grid)
+            ref_adaptive = reference_adaptive(
+                scenario, fn, self.bounds, **grid, w1=opt["w1"], w2=opt["w2"]
+            )
+            result = certify(
+                found["regular"], found["adaptive"], ref_regular, ref_adaptive, opt["tolerance_rel"]
+            )
+        return time.perf_counter() - t0, result
+
+
+def _workflow_solve(args):
+    config, results, job = args
+    return WorkflowJobs(config, results).solve(job)
+
+
+def workflow_record(config: dict, results: str, processes: int, do_certify: bool) -> dict:
+    """Timings of the workflow's solves (and certifications) of every scenario."""
+    algorithms = config["optimisation"]["algorithms"]
+    jobs = [(n, k, a) for n in config["scenarios"] for k in KINDS for a in algorithms]
+    t0 = time.perf_counter()
+    if processes > 1:
+        with ProcessPoolExecutor(max_workers=processes) as pool:
+            out = list(pool.map(_workflow_solve, [(config, results, j) for j in jobs]))
+    else:
+        wf = WorkflowJobs(config, results)
+        out = [wf.solve(j) for j in jobs]
+    record = {
+        "mode": "workflow",
+        "results_dir": str(results),
+        "all_strategies_wall_s": time.perf_counter() - t0,
+        "all_strategies_cpu_sum_s": sum(r["seconds"] for r, _ in out),
+        "n_solves": len(out),
+        "processes": processes,
+    }
+    if do_certify:
+        wf = WorkflowJobs(config, results)
+        certification = {}
+        for name in config["scenarios"]:
+            docs = {(k, a): d for (n, k, a), (_, d) in zip(jobs, out, strict=True) if n == name}
+            seconds, result = wf.certify(name, docs)
+            certification[name] = {"seconds": seconds, "all_targets_met": result["all_targets_met"]}
+        record["certify"] = certification
+        record["certify_total_s"] = sum(c["seconds"] for c in certification.values())
+    record["results"] = [r for r, _ in out]
+    return record
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default="config/config.yaml")
     ap.add_argument("--coefficients", default="results/model/coefficients.csv")
     ap.add_argument("--processes", type=int, default=2)
+    ap.add_argument(
+        "--results", help="solve as the workflow does, from this finished run's results folder"
+    )
+    ap.add_argument(
+        "--certify", action="store_true", help="with --results: time each certification too"
+    )
     args = ap.parse_args()
     config = yaml.safe_load(Path(args.config).read_text())
+    if args.certify and not args.results:
+        ap.error("--certify needs --results (the ensemble, mismatch and crossover model)")
+    if args.results:
+        print(json.dumps(workflow_record(config, args.results, args.processes, args.certify), indent=2))
+        return
     opt, bounds, scenarios = config["optimisation"], config["bounds"], config["scenarios"]
     p, label = coefficients(args.coefficients)
     coeff_path = args.coefficients if Path(args.coefficients).is_file() else None
