@@ -203,11 +203,10 @@ class RegularProblem(Problem):
         """(max |deviation| in %, number of NaN points) of voltages V (n, m) on the grid."""
         V = np.asarray(V, dtype=float)
         dev = np.abs(relative_deviation(V, self.scenario.V_set_V)) * 100.0
-        n_nan = np.sum(~np.isfinite(dev), axis=1).astype(float)
-        with np.errstate(invalid="ignore"):
-            worst = np.where(
-                n_nan > 0, 1e6, np.nanmax(np.where(np.isfinite(dev), dev, -1.0), axis=1)
-            )
+        finite = np.isfinite(dev)
+        n_nan = np.sum(~finite, axis=1).astype(float)
+        # no NaN is left for the maximum (np.max here is np.nanmax, without its set-up)
+        worst = np.where(n_nan > 0, 1e6, np.max(np.where(finite, dev, -1.0), axis=1))
         return worst, n_nan
 
     def _evaluate(self, X, out, *args, **kwargs):

@@ -18,6 +18,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from dmfcflow.strategy.adaptive import adaptive_strategy
+from dmfcflow.strategy.batched import PointCache, batched_jacobian
 from dmfcflow.strategy.lockstep import lockstep_nelder_mead
 from dmfcflow.strategy.problems import (
     DecisionBounds,
@@ -171,31 +172,34 @@ def polish_minimax(problem: RegularProblem, bounds: DecisionBounds, starts, slsq
 def _slsqp_epigraph(problem: RegularProblem, to_x, u0, f0):
     """SLSQP on ``min t s.t. t - |dev_i| >= 0`` (two smooth sets); returns the better u.
 
-    Both constraint sets are the same deviations: each point's deviations (%) are
-    computed once and shared (the finite differences of both sets step to the same
-    points).
+    Both constraint sets are the same deviations (%): they are computed once per point,
+    the finite differences of a Jacobian in one call (:mod:`dmfcflow.strategy.batched`).
     """
     V_set = problem.scenario.V_set_V
-    cache: dict[bytes, np.ndarray] = {}
 
-    def dev(z):
-        u = np.ascontiguousarray(z[:4], dtype=float)
-        key = u.tobytes()
-        if key not in cache:
-            V = problem.voltage_fn(to_x(u)[None, :], problem.j_grid)[0]
-            d = relative_deviation(V, V_set) * 100.0
-            cache[key] = np.where(np.isfinite(d), d, 1e6)
-        return cache[key]
+    def deviations(U):
+        V = problem.voltage_fn(to_x(U), problem.j_grid)
+        d = relative_deviation(V, V_set) * 100.0
+        return list(np.where(np.isfinite(d), d, 1e6))
+
+    dev = PointCache(deviations, project=lambda z: z[:4])
+    bounds = [(0.0, 1.0)] * 4 + [(0.0, None)]
+
+    def upper(z):
+        return z[4] - dev(z)
+
+    def lower(z):
+        return z[4] + dev(z)
 
     z0 = np.append(u0, f0)
     res = minimize(
         lambda z: z[4],
         z0,
         method="SLSQP",
-        bounds=[(0.0, 1.0)] * 4 + [(0.0, None)],
+        bounds=bounds,
         constraints=[
-            {"type": "ineq", "fun": lambda z: z[4] - dev(z)},
-            {"type": "ineq", "fun": lambda z: z[4] + dev(z)},
+            {"type": "ineq", "fun": fn, "jac": batched_jacobian(fn, dev, bounds)}
+            for fn in (upper, lower)
         ],
         options={"maxiter": 200, "ftol": 1e-12},
     )

@@ -20,6 +20,7 @@ evaluated in one broadcast call (coefficients of shape (N, 1, 1)).
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,28 +52,37 @@ def ensemble_voltage(X, j_A_cm2, members: list[ModelParameters]) -> np.ndarray:
     return voltage_grid(X[None, :, :], j_A_cm2, StackedParameters.of(members))
 
 
+@functools.lru_cache(maxsize=64)
+def _lerp_plan(n: int, q: float) -> tuple[int, float | None]:
+    """Index i and weight g of quantile q among n sorted values (numpy's linear method:
+    virtual index ``(n - 1) q``); g None at the top (the largest value)."""
+    virtual = (n - 1) * np.array([q], dtype=float)
+    if virtual[0] >= n - 1:
+        return n - 1, None
+    previous = np.floor(virtual)
+    return int(previous[0]), float((virtual - previous)[0])
+
+
+def _sorted_quantile(a: np.ndarray, q: float) -> np.ndarray:
+    """Quantile q along axis 0 of ``a`` sorted along axis 0, as ``np.quantile`` computes it
+    (``_lerp``: ``a + (b - a) g``, or ``b - (b - a)(1 - g)`` for ``g >= 0.5``)."""
+    i, g = _lerp_plan(a.shape[0], float(q))
+    if g is None:
+        return a[i]
+    lo, hi = a[i], a[i + 1]
+    diff = hi - lo
+    return hi - diff * (1.0 - g) if g >= 0.5 else lo + diff * g
+
+
 def quantile_pair(a, q_lo: float, q_hi: float) -> tuple[np.ndarray, np.ndarray]:
     """``np.quantile(a, [q_lo, q_hi], axis=0)`` (linear, Hyndman-Fan 7) from one sort.
 
-    The same interpolation as numpy's (``_lerp``: ``a + (b - a) g``, or ``b - (b - a)(1 -
-    g)`` for ``g >= 0.5``), so the numbers are identical, without numpy's per-call
-    set-up. Slices holding NaN are NaN (numpy: the NaN sorted last).
+    The same interpolation as numpy's, so the numbers are identical, without numpy's
+    per-call set-up. Slices holding NaN are NaN (numpy: the NaN sorted last).
     """
     a = np.sort(np.asarray(a, dtype=float), axis=0)
-    n = a.shape[0]
-    virtual = (n - 1) * np.array([q_lo, q_hi], dtype=float)
-    out = []
-    for v in virtual:
-        i = int(np.floor(v))
-        if v >= n - 1:
-            out.append(a[-1])
-            continue
-        g = float(v - np.floor(v))
-        lo, hi = a[i], a[i + 1]
-        diff = hi - lo
-        out.append(hi - diff * (1.0 - g) if g >= 0.5 else lo + diff * g)
     nan = np.isnan(a[-1])
-    return tuple(np.where(nan, a[-1], r) for r in out)
+    return tuple(np.where(nan, a[-1], _sorted_quantile(a, q)) for q in (q_lo, q_hi))
 
 
 @dataclass(frozen=True)
@@ -109,12 +119,14 @@ class Uncertainty:
             V_nom = np.asarray(nominal(X, j), dtype=float)
         else:
             V_nom, V = V[0], V[1:]
-        spread = V[1:] - V[0]
+        spread = np.sort(V[1:] - V[0], axis=0)
         q = self.confidence
         with np.errstate(invalid="ignore"):
-            lo, hi = quantile_pair(spread, (1.0 - q) / 2.0, (1.0 + q) / 2.0)
-        # a member past its limiting current makes the band undefined there
-        undefined = ~np.all(np.isfinite(spread), axis=0)
+            lo = _sorted_quantile(spread, (1.0 - q) / 2.0)
+            hi = _sorted_quantile(spread, (1.0 + q) / 2.0)
+        # a member past its limiting current makes the band undefined there (NaN and
+        # +inf sort last, -inf first)
+        undefined = ~(np.isfinite(spread[0]) & np.isfinite(spread[-1]))
         lo = np.where(undefined, np.nan, lo)
         hi = np.where(undefined, np.nan, hi)
         return V_nom, V_nom + lo - self.mismatch_V, V_nom + hi + self.mismatch_V
