@@ -283,7 +283,8 @@ def main():
     if args.certify and not args.results:
         ap.error("--certify needs --results (the ensemble, mismatch and crossover model)")
     if args.results:
-        print(json.dumps(workflow_record(config, args.results, args.processes, args.certify), indent=2))
+        record = workflow_record(config, args.results, args.processes, args.certify)
+        print(json.dumps(record, indent=2))
         return
     opt, bounds, scenarios = config["optimisation"], config["bounds"], config["scenarios"]
     p, label = coefficients(args.coefficients)

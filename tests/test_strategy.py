@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import json
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -627,3 +628,196 @@ def test_certification_is_not_applicable_when_the_reference_is_infeasible_too():
     # nothing to certify the adjustment count against: not "all targets met"
     assert targets_met({"GA": ok, "PSO": both_infeasible}) is None
     assert targets_met({"GA": missed, "PSO": both_infeasible}) is False
+
+
+# --- batched evaluations: the same numbers as one point at a time --------------------
+
+
+def _ensemble_band():
+    """A model, a 16-member ensemble around it (several k perturbed) and its band."""
+    from dmfcflow.model.parameters import published_parameters
+    from dmfcflow.strategy import model_voltage_fn
+    from dmfcflow.strategy.robust import Uncertainty
+
+    p = published_parameters()
+    p = p.replace(k4=p["k4"] + 0.4, name="k4+0.4")
+    rng = np.random.default_rng(7)
+    members = tuple(
+        p.replace(**{f"k{i}": p[f"k{i}"] * (1 + 0.02 * rng.normal()) for i in (1, 5, 9, 14, 16)})
+        for _ in range(16)
+    )
+    return model_voltage_fn(p), Uncertainty(p, members, mismatch_V=0.004, confidence=0.95)
+
+
+def test_batched_band_equals_one_point_at_a_time_and_the_plain_formula():
+    """The band of many points in one call (nominal, fitted set and members stacked, the
+    quantiles from one sort) is the band of each point alone and the plain formula
+    (separate model calls, ``np.quantile``), also past the limiting current (NaN)."""
+    from dmfcflow.model.semi_empirical import voltage_grid
+    from dmfcflow.strategy.robust import ensemble_voltage, robust_voltage_fn
+
+    nominal, unc = _ensemble_band()
+    rng = np.random.default_rng(11)
+    X = BOUNDS.xl + rng.random((40, 4)) * SPAN
+    j = np.linspace(0.0, 0.4, 23)  # j = 0 (open circuit) and well past some j_lim
+    V_nom, lo, hi = unc.band(X, j, nominal)
+    assert np.isnan(lo).any() and np.isfinite(lo).any()
+    for i in range(len(X)):
+        one = unc.band(X[i : i + 1], j, nominal)
+        for batched, alone in zip((V_nom, lo, hi), one, strict=True):
+            np.testing.assert_allclose(alone[0], batched[i], rtol=0, atol=1e-12)
+    spread = ensemble_voltage(X, j, list(unc.members)) - voltage_grid(X, j, unc.fitted)
+    q_lo, q_hi = np.quantile(spread, [0.025, 0.975], axis=0)
+    bad = np.any(~np.isfinite(spread), axis=0)
+    plain_lo = np.where(bad, np.nan, nominal(X, j) + q_lo - unc.mismatch_V)
+    plain_hi = np.where(bad, np.nan, nominal(X, j) + q_hi + unc.mismatch_V)
+    np.testing.assert_allclose(lo, plain_lo, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(hi, plain_hi, rtol=0, atol=1e-12)
+    # a nominal function without coefficients (e.g. an aged model) takes the same band
+    other = unc.band(X, j, lambda X, j: nominal(X, j))
+    np.testing.assert_allclose(other[1], lo, rtol=0, atol=1e-12)
+    edge = robust_voltage_fn(nominal, unc, 0.3)(X, j)
+    assert np.array_equal(np.isnan(edge), np.isnan(lo))
+
+
+def test_quantile_pair_is_numpys_quantile():
+    from dmfcflow.strategy.robust import quantile_pair
+
+    rng = np.random.default_rng(5)
+    for n in (1, 2, 5, 16, 17):
+        a = rng.normal(size=(n, 30, 7))
+        a[0, 0, 0] = np.nan
+        for q_lo, q_hi in ((0.025, 0.975), (0.0, 1.0), (0.5, 0.9)):
+            ours = quantile_pair(a, q_lo, q_hi)
+            theirs = np.quantile(a, [q_lo, q_hi], axis=0)
+            for x, y in zip(ours, theirs, strict=True):
+                assert np.array_equal(x, y, equal_nan=True)
+
+
+def _separable(U):
+    """A rugged objective evaluated row by row with elementwise numpy only."""
+    U = np.atleast_2d(U)
+    return (
+        np.abs(U[:, 0] - 0.3) + (U[:, 1] - 0.6) ** 2 + 0.2 * np.sin(9 * U[:, 2]) * U[:, 3]
+    ) + 0.05 * np.cos(13 * U[:, 3])
+
+
+def test_lockstep_nelder_mead_takes_scipys_path_from_every_start():
+    from scipy.optimize import OptimizeWarning, minimize
+
+    from dmfcflow.strategy.lockstep import lockstep_nelder_mead
+
+    rng = np.random.default_rng(2)
+    starts = [
+        *rng.random((6, 4)),
+        np.array([1.0, 0.0, 0.99999, 0.5]),
+        np.array([1.3, -0.2, 0.5, 0.5]),
+    ]
+    options = dict(xatol=1e-9, fatol=1e-9, maxiter=4000)
+    runs = lockstep_nelder_mead(_separable, starts, np.zeros(4), np.ones(4), **options)
+    for x0, run in zip(starts, runs, strict=True):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", OptimizeWarning)  # the start outside the box
+            alone = minimize(
+                lambda u: float(_separable(u)[0]),
+                x0,
+                method="Nelder-Mead",
+                bounds=[(0.0, 1.0)] * 4,
+                options=options,
+            )
+        assert np.array_equal(alone.x, run.x) and alone.fun == run.fun
+        assert (alone.nit, alone.nfev) == (run.nit, run.nfev)
+
+
+def _polish_one_start_at_a_time(problem, bounds, starts):
+    """The minimax polish as scipy runs it: one start, one point per call (the oracle)."""
+    from scipy.optimize import minimize
+
+    span = bounds.xu - bounds.xl
+
+    def to_x(u):
+        return bounds.xl + np.clip(u, 0.0, 1.0) * span
+
+    def objective(u):
+        w, n = problem.evaluate_points(to_x(u)[None, :])
+        return float(w[0]) if n[0] == 0 else 1e6
+
+    best_x, best_f = None, np.inf
+    for x0 in starts:
+        u0 = (np.asarray(x0, dtype=float) - bounds.xl) / span
+        if objective(u0) < best_f:
+            best_f, best_x = objective(u0), to_x(u0)
+        nm = minimize(
+            objective,
+            u0,
+            method="Nelder-Mead",
+            bounds=[(0.0, 1.0)] * 4,
+            options={"xatol": 1e-9, "fatol": 1e-9, "maxiter": 4000},
+        )
+        u1 = np.clip(nm.x, 0.0, 1.0)
+        if objective(u1) < best_f:
+            best_f, best_x = objective(u1), to_x(u1)
+    return best_x, best_f
+
+
+def test_batched_minimax_polish_equals_scipy_one_start_at_a_time():
+    from dmfcflow.strategy.reference import polish_minimax
+
+    j = BASE.j_grid(21)
+    problem = RegularProblem(BASE, toy_limited, BOUNDS, j)
+    starts = [
+        BOUNDS.xl + u * SPAN
+        for u in ([0.6, 0.5, 0.5, 0.5], [0.9, 0.1, 0.8, 0.2], [0.55, 0.9, 0.1, 0.7])
+    ]
+    x, f = polish_minimax(problem, BOUNDS, starts, slsqp=False)
+    x_ref, f_ref = _polish_one_start_at_a_time(problem, BOUNDS, starts)
+    assert np.array_equal(x, x_ref) and f == f_ref
+
+
+def test_batched_slsqp_jacobian_is_scipys_own():
+    """SLSQP with the finite differences prefetched in batches takes scipy's path and
+    evaluates the function in fewer calls."""
+    from scipy.optimize import minimize
+
+    from dmfcflow.strategy.batched import PointCache, batched_jacobian
+
+    calls = []
+
+    def values(U):
+        calls.append(len(U))
+        return list(np.stack([np.sin(3 * U[:, 0]) + U[:, 1] ** 2, U[:, 0] * U[:, 1] - 0.1], axis=1))
+
+    def problem(cache):
+        def objective(u):
+            return float(cache(u)[0])
+
+        def constraint(u):
+            return np.array([cache(u)[1], 1.0 - u[0] - u[1]])
+
+        bounds = [(0.0, 1.0), (0.0, None)]
+        con = {"type": "ineq", "fun": constraint}
+        options = {"maxiter": 100, "ftol": 1e-12}
+        if isinstance(cache, PointCache):
+            con["jac"] = batched_jacobian(constraint, cache, bounds)
+            options["workers"] = cache.map
+        return minimize(
+            objective, [0.9, 0.8], method="SLSQP", bounds=bounds, constraints=[con], options=options
+        )
+
+    plain = problem(lambda u: values(np.asarray(u, dtype=float)[None, :])[0])
+    n_plain = len(calls)
+    calls.clear()
+    batched = problem(PointCache(values))
+    assert np.array_equal(plain.x, batched.x) and plain.fun == batched.fun
+    assert plain.nit == batched.nit and len(calls) < n_plain and max(calls) > 1
+
+
+def test_references_share_one_grid_evaluation():
+    from dmfcflow.strategy.reference import grid_voltages
+
+    j = BASE.j_grid(11)
+    X, V = grid_voltages(toy_linear, BOUNDS, 4, j)
+    again = grid_voltages(toy_linear, BOUNDS, 4, j)
+    assert again[1] is V and not V.flags.writeable
+    assert np.array_equal(V, toy_linear(X, j))
+    assert grid_voltages(toy_limited, BOUNDS, 4, j)[1] is not V

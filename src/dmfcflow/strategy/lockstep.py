@@ -92,15 +92,14 @@ def nelder_mead_steps(x0, lb, ub, *, xatol: float, fatol: float, maxiter: int):
         elif fxr < fsim[-2]:
             sim[-1], fsim[-1] = xr, fxr
         else:
-            if fxr < fsim[-1]:  # outside contraction
+            outside = fxr < fsim[-1]
+            if outside:  # outside contraction
                 xc = np.clip((1 + PSI * RHO) * xbar - PSI * RHO * sim[-1], lb, ub)
-                accept = lambda fc: fc <= fxr  # noqa: E731
             else:  # inside contraction
                 xc = np.clip((1 - PSI) * xbar + PSI * sim[-1], lb, ub)
-                accept = lambda fc: fc < fsim[-1]  # noqa: E731
             fxc = (yield xc[None, :])[0]
             nfev += 1
-            if accept(fxc):
+            if (fxc <= fxr) if outside else (fxc < fsim[-1]):
                 sim[-1], fsim[-1] = xc, fxc
             else:  # shrink towards the best vertex; the N new vertices in one batch
                 for j in range(1, N + 1):

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
+from dmfcflow.strategy.batched import PointCache, batched_jacobian
 from dmfcflow.strategy.objectives import (
     EfficiencyFn,
     cumulative_integral,
@@ -30,7 +31,8 @@ from dmfcflow.strategy.objectives import (
 from dmfcflow.strategy.problems import DecisionBounds, VoltageFn, relative_deviation
 from dmfcflow.strategy.reference import candidate_grid, run_ends
 
-BATCH = 4096
+#: Candidates per model call (small blocks keep the temporaries in the CPU cache).
+BATCH = 256
 #: Relative shrink of the band inside the SLSQP polish, so that the polished optimum (on
 #: the band constraint) stays within the band after rounding.
 POLISH_BAND_SHRINK = 1e-9
@@ -178,18 +180,23 @@ def polish_efficiency(
     def to_x(u):
         return bounds.xl + np.clip(u, 0.0, 1.0) * span
 
-    cache: dict[bytes, tuple] = {}  # SLSQP asks for objective and constraint at each u
+    steps = 0.5 * np.diff(j)
 
-    def evaluate(u):
-        key = np.asarray(u, dtype=float).tobytes()
-        if key not in cache:
-            x = to_x(u)[None, :]
-            V = np.asarray(voltage_fn(x, j), dtype=float)
-            eta = eta_of(efficiency_fn, V, x, j, voltage_fn)[0]
-            dev = relative_deviation(V[0], V_set_V)
-            integral = float(np.sum(0.5 * np.diff(j) * (w[:-1] * eta[:-1] + w[1:] * eta[1:])))
-            cache[key] = (integral, dev, bool(np.all(np.isfinite(eta))))
-        return cache[key]
+    def values(U):
+        """(integral, deviations, all eta valid) of each point of U (k, 4), one model call."""
+        x = to_x(U)
+        V = np.asarray(voltage_fn(x, j), dtype=float)
+        eta = eta_of(efficiency_fn, V, x, j, voltage_fn)
+        out = []
+        for V_r, eta_r in zip(V, eta, strict=True):
+            integral = float(np.sum(steps * (w[:-1] * eta_r[:-1] + w[1:] * eta_r[1:])))
+            out.append(
+                (integral, relative_deviation(V_r, V_set_V), bool(np.all(np.isfinite(eta_r))))
+            )
+        return out
+
+    # SLSQP asks for objective and constraint at each u; a gradient's points in one call
+    evaluate = PointCache(values)
 
     def feasible_value(u):
         integral, dev, ok = evaluate(u)
@@ -209,13 +216,16 @@ def polish_efficiency(
         held = band * (1.0 - POLISH_BAND_SHRINK)
         return np.concatenate([held - d, held + d]) if ok else -np.ones(2 * d.size)
 
+    bounds_u = [(0.0, 1.0)] * 4
     res = minimize(
         fun,
         u0,
         method="SLSQP",
-        bounds=[(0.0, 1.0)] * 4,
-        constraints=[{"type": "ineq", "fun": margin}],
-        options={"maxiter": 200, "ftol": 1e-12},
+        bounds=bounds_u,
+        constraints=[
+            {"type": "ineq", "fun": margin, "jac": batched_jacobian(margin, evaluate, bounds_u)}
+        ],
+        options={"maxiter": 200, "ftol": 1e-12, "workers": evaluate.map},
     )
     u1 = np.clip(res.x, 0.0, 1.0)
     f1 = feasible_value(u1)
