@@ -51,8 +51,8 @@ def _initial_simplex(x0, lb, ub) -> np.ndarray:
 
 
 def _sorted(sim, fsim):
-    ind = np.argsort(fsim)
-    return np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    ind = fsim.argsort()  # np.argsort, then np.take along axis 0 (scipy)
+    return sim[ind], fsim[ind]
 
 
 def nelder_mead_steps(x0, lb, ub, *, xatol: float, fatol: float, maxiter: int):
@@ -75,17 +75,14 @@ def nelder_mead_steps(x0, lb, ub, *, xatol: float, fatol: float, maxiter: int):
     sim, fsim = _sorted(sim, fsim)
     iterations = 1
     while iterations < maxiter:
-        if (
-            np.max(np.ravel(np.abs(sim[1:] - sim[0]))) <= xatol
-            and np.max(np.abs(fsim[0] - fsim[1:])) <= fatol
-        ):
+        if np.abs(sim[1:] - sim[0]).max() <= xatol and np.abs(fsim[0] - fsim[1:]).max() <= fatol:
             break
         xbar = np.add.reduce(sim[:-1], 0) / N
-        xr = np.clip((1 + RHO) * xbar - RHO * sim[-1], lb, ub)
+        xr = ((1 + RHO) * xbar - RHO * sim[-1]).clip(lb, ub)
         fxr = (yield xr[None, :])[0]
         nfev += 1
         if fxr < fsim[0]:
-            xe = np.clip((1 + RHO * CHI) * xbar - RHO * CHI * sim[-1], lb, ub)
+            xe = ((1 + RHO * CHI) * xbar - RHO * CHI * sim[-1]).clip(lb, ub)
             fxe = (yield xe[None, :])[0]
             nfev += 1
             sim[-1], fsim[-1] = (xe, fxe) if fxe < fxr else (xr, fxr)
@@ -94,9 +91,9 @@ def nelder_mead_steps(x0, lb, ub, *, xatol: float, fatol: float, maxiter: int):
         else:
             outside = fxr < fsim[-1]
             if outside:  # outside contraction
-                xc = np.clip((1 + PSI * RHO) * xbar - PSI * RHO * sim[-1], lb, ub)
+                xc = ((1 + PSI * RHO) * xbar - PSI * RHO * sim[-1]).clip(lb, ub)
             else:  # inside contraction
-                xc = np.clip((1 - PSI) * xbar + PSI * sim[-1], lb, ub)
+                xc = ((1 - PSI) * xbar + PSI * sim[-1]).clip(lb, ub)
             fxc = (yield xc[None, :])[0]
             nfev += 1
             if (fxc <= fxr) if outside else (fxc < fsim[-1]):

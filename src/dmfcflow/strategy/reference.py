@@ -8,6 +8,11 @@
   monotone in k (it is). ``grid_exact`` is the exact minimum over the candidate grid;
   the reference schedule lets each greedy step reach further with the regular
   reference's grid + polish on the section (``min_x max |dev| <= a``, bisection on k).
+
+The polish evaluates many operating points per call of the voltage function: the
+Nelder-Mead runs of all starts go in lockstep (:mod:`dmfcflow.strategy.lockstep`) and the
+finite differences of SLSQP are batched (:mod:`dmfcflow.strategy.batched`); each run
+takes the path scipy takes from its start alone, so the references are unchanged.
 """
 
 from __future__ import annotations

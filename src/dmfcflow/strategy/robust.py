@@ -13,8 +13,11 @@ refitted around, q = ``robustness.confidence`` and delta the mismatch quantile. 
 robust voltage function returns, per point, the band edge farther from V_set, so
 ``|V_robust - V_set| <= a V_set`` holds exactly when the whole band lies in the +-a band.
 It has the ``voltage_fn(X, j)`` form of :mod:`dmfcflow.strategy.problems`, so the
-regular and adaptive problems and the GA/PSO solvers are used unchanged. All members are
-evaluated in one broadcast call (coefficients of shape (N, 1, 1)).
+regular and adaptive problems and the GA/PSO solvers are used unchanged. The nominal
+model, the fitted set and all members are evaluated in one broadcast call (coefficients
+of shape (N + 2, 1, 1)) for any number of operating points, and both quantiles come from
+one sort along the members, with numpy's interpolation: the numbers are those of separate
+model calls and ``np.quantile``, for each point alone or many at once.
 """
 
 from __future__ import annotations
