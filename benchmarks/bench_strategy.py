@@ -24,16 +24,22 @@ Prints a JSON record of the timings and the results' headline numbers.
 
 from __future__ import annotations
 
-import argparse
-import json
-import time
-from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
+import os
 
-import yaml
+# one BLAS thread, as Snakemake gives a one-thread job: SLSQP's last digits depend on it
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from dmfcflow.model.parameters import load_parameter_set, published_parameters
-from dmfcflow.strategy import (
+import argparse  # noqa: E402
+import json  # noqa: E402
+import time  # noqa: E402
+from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import yaml  # noqa: E402
+
+from dmfcflow.model.parameters import load_parameter_set, published_parameters  # noqa: E402
+from dmfcflow.strategy import (  # noqa: E402
     KINDS,
     DecisionBounds,
     Scenario,
