@@ -30,6 +30,15 @@ rule bench_calibrate:
         # profile intervals: trial points per side and evaluations per re-optimisation
         profile_points=4,
         profile_nfev=20,
+        # trade-off studies (dmfcflow.bench.tradeoff): point-weight factors of the front,
+        # target groups switched off ("a+b" = together), seeded multi-start
+        tradeoff={
+            "point_factors": [1, 4, 7, 16],
+            "groups": ["sections", "ocv", "effects+air+reach"],
+            "n_starts": 3,
+            "seed": 11,
+            "max_nfev": 200,
+        },
     script:
         "../scripts/bench_calibrate.py"
 

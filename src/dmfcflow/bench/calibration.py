@@ -295,8 +295,10 @@ def evaluate(p: BenchParameters) -> Evaluation:
     return Evaluation(V[b["points"]], V[b["sections"]], V[b["ocv"]], ocv_target, eff, V[b["reach"]])
 
 
-def weighted_residuals(ev: Evaluation) -> np.ndarray:
-    """The weighted residual vector of the calibration (dimensionless), see TARGET_WEIGHTS."""
+def weighted_residuals(ev: Evaluation, weights: dict | None = None) -> np.ndarray:
+    """The weighted residual vector of the calibration (dimensionless): ``weights`` maps
+    a target group to (scale, weight), default :data:`TARGET_WEIGHTS`."""
+    weights = TARGET_WEIGHTS if weights is None else weights
     parts = []
     for name, r in (
         ("points", ev.r_points),
@@ -306,21 +308,25 @@ def weighted_residuals(ev: Evaluation) -> np.ndarray:
         ("reach", ev.r_reach),
         ("air", ev.r_air),
     ):
-        scale, weight = TARGET_WEIGHTS[name]
+        scale, weight = weights[name]
+        if weight == 0:  # a group switched off (trade-off studies)
+            parts.append(np.zeros(r.size))
+            continue
         # a limited point (NaN) is a large residual, not a crash
         r = np.where(np.isfinite(r), r, 1.0)
         parts.append(r / scale / np.sqrt(r.size / weight))
     return np.concatenate(parts)
 
 
-def residuals(p: BenchParameters) -> np.ndarray:
-    """Weighted residual vector of ``p`` (dimensionless).
+def residuals(p: BenchParameters, weights: dict | None = None) -> np.ndarray:
+    """Weighted residual vector of ``p`` (dimensionless), ``weights`` as in
+    :func:`weighted_residuals`.
 
     A parameter set whose along-channel solve does not converge (far outside the
     physical range, e.g. while profiling) gets a uniformly large residual: a wall.
     """
     try:
-        return weighted_residuals(evaluate(p))
+        return weighted_residuals(evaluate(p), weights)
     except BenchConvergenceError:
         _, blocks = _requests()
         n = sum(b.stop - b.start for name, b in blocks.items() if name != "effects")
@@ -328,34 +334,32 @@ def residuals(p: BenchParameters) -> np.ndarray:
         return np.full(n, 100.0)
 
 
-def pack(p: BenchParameters, names) -> np.ndarray:
-    """Scaled coordinates (log for log-scaled parameters) of ``names`` in ``p``."""
+def pack(p: BenchParameters, names, bounds: dict | None = None) -> np.ndarray:
+    """Scaled coordinates (log for log-scaled parameters) of ``names`` in ``p``;
+    ``bounds`` maps a name to (lower, upper, log-scaled?), default :data:`FREE_PARAMETERS`."""
+    bounds = FREE_PARAMETERS if bounds is None else bounds
     out = []
     for n in names:
-        lo, hi, log = FREE_PARAMETERS[n]
+        lo, hi, log = bounds[n]
         v = float(np.clip(getattr(p, n), lo, hi))
         out.append(np.log(v) if log else v)
     return np.array(out)
 
 
-def unpack(theta, names, base: BenchParameters) -> BenchParameters:
+def unpack(theta, names, base: BenchParameters, bounds: dict | None = None) -> BenchParameters:
     """``base`` with ``names`` set from scaled coordinates ``theta``."""
+    bounds = FREE_PARAMETERS if bounds is None else bounds
     values = {}
     for n, t in zip(names, theta, strict=True):
-        values[n] = float(np.exp(t)) if FREE_PARAMETERS[n][2] else float(t)
+        values[n] = float(np.exp(t)) if bounds[n][2] else float(t)
     return base.replace(**values)
 
 
-def scaled_bounds(names) -> tuple[np.ndarray, np.ndarray]:
+def scaled_bounds(names, bounds: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper bounds of ``names`` in scaled coordinates."""
-    lo = [
-        np.log(FREE_PARAMETERS[n][0]) if FREE_PARAMETERS[n][2] else FREE_PARAMETERS[n][0]
-        for n in names
-    ]
-    hi = [
-        np.log(FREE_PARAMETERS[n][1]) if FREE_PARAMETERS[n][2] else FREE_PARAMETERS[n][1]
-        for n in names
-    ]
+    bounds = FREE_PARAMETERS if bounds is None else bounds
+    lo = [np.log(bounds[n][0]) if bounds[n][2] else bounds[n][0] for n in names]
+    hi = [np.log(bounds[n][1]) if bounds[n][2] else bounds[n][1] for n in names]
     return np.array(lo), np.array(hi)
 
 
@@ -384,20 +388,24 @@ def calibrate(
     start: BenchParameters | None = None,
     names: tuple[str, ...] | None = None,
     max_nfev: int = 400,
+    weights: dict | None = None,
+    bounds: dict | None = None,
 ) -> CalibrationResult:
-    """Calibrate ``names`` (default: all of :data:`FREE_PARAMETERS`) from ``start``
-    (default: :func:`v2_start`)."""
+    """Calibrate ``names`` (default: all of ``bounds``) from ``start`` (default:
+    :func:`v2_start`); ``weights`` and ``bounds`` default to :data:`TARGET_WEIGHTS` and
+    :data:`FREE_PARAMETERS` (the trade-off studies of :mod:`dmfcflow.bench.tradeoff`
+    change them)."""
+    bounds = FREE_PARAMETERS if bounds is None else bounds
     base = fit_asr(start if start is not None else v2_start())
-    names = tuple(FREE_PARAMETERS) if names is None else tuple(names)
-    lo, hi = scaled_bounds(names)
+    names = tuple(bounds) if names is None else tuple(names)
+    lo, hi = scaled_bounds(names, bounds)
 
     def fun(theta):
-        return residuals(unpack(theta, names, base))
+        return residuals(unpack(theta, names, base, bounds), weights)
 
-    sol = least_squares(
-        fun, pack(base, names), bounds=(lo, hi), method="trf", x_scale=1.0, max_nfev=max_nfev
-    )
-    p = unpack(sol.x, names, base)
+    x0 = np.clip(pack(base, names, bounds), lo, hi)
+    sol = least_squares(fun, x0, bounds=(lo, hi), method="trf", x_scale=1.0, max_nfev=max_nfev)
+    p = unpack(sol.x, names, base, bounds)
     T = np.linspace(298.0, 343.0, 46)
     asr_res = area_specific_resistance(T, p) - paper_asr(T, published_parameters())
     p = p.replace(

@@ -142,15 +142,16 @@ def implied_losses(j_A_cm2: float = 0.02) -> list[dict]:
     return rows
 
 
-def done_when(ev: Evaluation, params, names) -> dict:
-    """The issue's done-when checks, with the numbers they test."""
+def done_when(ev: Evaluation, params, names, bounds: dict | None = None) -> dict:
+    """The issue's done-when checks, with the numbers they test (``bounds``: those of
+    the calibrated parameters, default the calibration's literature ranges)."""
     rms = float(np.sqrt(np.mean(ev.r_points**2)))
     worst = float(np.max(np.abs(ev.r_points)))
     outside = float(np.max(np.abs(ev.r_sections)))
     ocv_mean = float(np.mean(np.abs(ev.r_ocv)))
     air = air_flow_effect(params)
     air_ok = air >= 0.020
-    on_bound = [b["name"] for b in bound_check(params, names) if b["on_bound"]]
+    on_bound = [b["name"] for b in bound_check(params, names, bounds=bounds) if b["on_bound"]]
     return {
         "point_rms_V": rms,
         "point_rms_ok": rms <= POINT_RMS_MAX_V,

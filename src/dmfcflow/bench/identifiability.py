@@ -136,22 +136,24 @@ def profile_intervals(
     return out
 
 
-def bound_check(params, names, rel_tol: float = 1e-3) -> list[dict]:
+def bound_check(params, names, rel_tol: float = 1e-3, bounds: dict | None = None) -> list[dict]:
     """Every calibrated parameter with its bounds and whether it sits on one.
 
-    On a bound means within ``rel_tol`` of the bound's range (in scaled coordinates).
+    On a bound means within ``rel_tol`` of the bound's range (in scaled coordinates);
+    ``bounds`` defaults to :data:`FREE_PARAMETERS`.
     """
+    bounds = FREE_PARAMETERS if bounds is None else bounds
     rows = []
-    lo, hi = scaled_bounds(names)
-    theta = pack(params, names)
+    lo, hi = scaled_bounds(names, bounds)
+    theta = pack(params, names, bounds)
     for n, t, a, b in zip(names, theta, lo, hi, strict=True):
         pos = (t - a) / (b - a)
         rows.append(
             {
                 "name": n,
                 "value": float(getattr(params, n)),
-                "lower_bound": FREE_PARAMETERS[n][0],
-                "upper_bound": FREE_PARAMETERS[n][1],
+                "lower_bound": bounds[n][0],
+                "upper_bound": bounds[n][1],
                 "position_in_range": float(pos),
                 "on_bound": bool(pos < rel_tol or pos > 1.0 - rel_tol),
             }

@@ -1,0 +1,157 @@
+"""Trade-off of the bench calibration: which done-when target binds, and what the best
+physical compromise costs (issue 11).
+
+The calibrated set (:mod:`dmfcflow.bench.calibration`) misses two of the done-when
+targets: the point RMS (<= 25 mV, each <= 50 mV) and the section ends (within 10 mV of
+their bands). Four studies re-run the same bounded least squares
+(``scipy.optimize.least_squares``) from the calibrated set and report the done-when
+numbers of every optimum:
+
+1. **weight front**: the point-voltage weight scaled by factors (a small Pareto front of
+   the point RMS against the section misses and the other targets);
+2. **target subsets**: one target group switched off at a time (weight 0), which shows
+   the group that binds the point voltages;
+3. **freed parameters**: the fixed parameters with wide literature ranges
+   (:data:`FREED_PARAMETERS`) calibrated as well;
+4. **multi-start**: seeded uniform starts inside the literature bounds (is the
+   calibration's optimum the best one of this physics?).
+
+The physics behind the result (docs/bench.md): the paper's point voltages fall by
+41 mV at 0.02 A/cm2 from 0.5 M (case 2) to 0.6 M (the regular optimum), and the
+sections at 1.1-1.2 M must sit below 0.345-0.36 V there, while its open-circuit
+sub-model falls by only 102 mV per e-fold of C_M. In the bench, as in any mixed-potential
+cell, the loss from open circuit to a load falls with the methanol concentration (more
+crossover current: the cathode is already polarised; more methanol: a faster anode), so
+a steep voltage fall with C_M under load costs the sections or the open-circuit voltage.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dmfcflow.bench.calibration import (
+    FREE_PARAMETERS,
+    TARGET_WEIGHTS,
+    calibrate,
+    scaled_bounds,
+    unpack,
+)
+from dmfcflow.bench.calibration_report import done_when
+from dmfcflow.bench.parameters import BenchParameters
+
+#: Fixed parameters of the shipped set with a wide literature range, freed in study 3:
+#: name -> (lower, upper, log-scaled?), sources in ``parameters.PARAMETER_INFO``.
+FREED_PARAMETERS: dict[str, tuple[float, float, bool]] = {
+    "order_anode": (0.2, 1.0, False),  # 0..1 (Langmuir-Hinshelwood); 0.5 in Scott 1999
+    "k_diffusion_layer_ref_cm_s": (1.0e-4, 5.0e-3, True),  # D_eff/delta, Scott 1999
+    "flooding_exponent": (1.0, 4.0, False),  # (1 - s)^n, n = 2 Nam and Kaviany 2003
+    "h_O2_flow_exponent": (0.0, 0.8, False),  # h ~ F_A^beta, 0..0.8 (boundary layer)
+}
+
+
+#: Point-weight factor of the shipped alternative ``bench_v2_points_first`` (parameter set
+#: of the same physics): the smallest factor of the front (steps of 1) whose optimum meets
+#: the point targets (RMS <= 25 mV, each <= 50 mV); it pays with the section ends.
+POINTS_FIRST_FACTOR = 7.0
+
+
+def _row(study: str, label: str, result, bounds: dict) -> dict:
+    """Done-when numbers, residuals (V) and bound pins of one re-calibration."""
+    ev = result.evaluation
+    d = done_when(ev, result.params, result.names, bounds=bounds)
+    met = [
+        d["point_rms_ok"],
+        d["point_max_ok"],
+        d["sections_ok"],
+        d["ocv_ok"],
+        d["air_effect_ok"],
+        d["bounds_ok"],
+    ]
+    return {
+        "study": study,
+        "label": label,
+        "cost": float(result.cost),
+        "n_evaluations": int(result.n_evaluations),
+        "point_residuals_V": [float(v) for v in ev.r_points],
+        "section_outside_V": [float(v) for v in ev.r_sections],
+        "n_sections_beyond_slack": int(np.sum(np.abs(ev.r_sections) > 0.010)),
+        "done_when": d,
+        "n_done_when_met": int(sum(met)),
+    }
+
+
+def weight_front(params: BenchParameters, factors, max_nfev: int) -> list[dict]:
+    """Study 1: re-calibrate with the point weight times each factor (1 = the shipped)."""
+    scale, weight = TARGET_WEIGHTS["points"]
+    rows = []
+    for f in factors:
+        w = {**TARGET_WEIGHTS, "points": (scale, weight * float(f))}
+        res = calibrate(params, tuple(FREE_PARAMETERS), max_nfev=max_nfev, weights=w)
+        rows.append(_row("weight_front", f"points x{f:g}", res, FREE_PARAMETERS))
+    return rows
+
+
+def target_subsets(params: BenchParameters, groups, max_nfev: int) -> list[dict]:
+    """Study 2: re-calibrate with each target group of ``groups`` switched off."""
+    rows = []
+    for g in groups:
+        off = g.split("+")
+        w = {k: (s, 0.0 if k in off else wt) for k, (s, wt) in TARGET_WEIGHTS.items()}
+        res = calibrate(params, tuple(FREE_PARAMETERS), max_nfev=max_nfev, weights=w)
+        rows.append(_row("target_subsets", f"without {g}", res, FREE_PARAMETERS))
+    return rows
+
+
+def freed_parameters(params: BenchParameters, max_nfev: int) -> list[dict]:
+    """Study 3: re-calibrate with :data:`FREED_PARAMETERS` free as well."""
+    bounds = {**FREE_PARAMETERS, **FREED_PARAMETERS}
+    res = calibrate(params, tuple(bounds), max_nfev=max_nfev, bounds=bounds)
+    row = _row("freed_parameters", "+ " + ", ".join(FREED_PARAMETERS), res, bounds)
+    row["freed_values"] = {n: float(getattr(res.params, n)) for n in FREED_PARAMETERS}
+    return [row]
+
+
+def multistart(params: BenchParameters, n_starts: int, seed: int, max_nfev: int) -> list[dict]:
+    """Study 4: re-calibrate from ``n_starts`` seeded uniform starts (the middle 70 % of
+    every literature range, in scaled coordinates)."""
+    names = tuple(FREE_PARAMETERS)
+    lo, hi = scaled_bounds(names)
+    rng = np.random.default_rng(seed)
+    rows = []
+    for k in range(n_starts):
+        theta = lo + (hi - lo) * rng.uniform(0.15, 0.85, size=len(names))
+        res = calibrate(unpack(theta, names, params), names, max_nfev=max_nfev)
+        rows.append(_row("multistart", f"start {k} (seed {seed})", res, FREE_PARAMETERS))
+    return rows
+
+
+def tradeoff_report(
+    params: BenchParameters,
+    point_factors=(1, 4, 8, 16),
+    groups=("sections", "ocv", "effects+air+reach"),
+    n_starts: int = 3,
+    seed: int = 11,
+    max_nfev: int = 200,
+) -> dict:
+    """All four studies from ``params`` (the calibrated set) and what they conclude."""
+    rows = (
+        weight_front(params, point_factors, max_nfev)
+        + target_subsets(params, groups, max_nfev)
+        + freed_parameters(params, max_nfev)
+        + multistart(params, n_starts, seed, max_nfev)
+    )
+    both = [
+        r
+        for r in rows
+        if r["done_when"]["point_rms_ok"]
+        and r["done_when"]["point_max_ok"]
+        and r["done_when"]["sections_ok"]
+    ]
+    best = min(rows, key=lambda r: (-r["n_done_when_met"], r["cost"]))
+    return {
+        "method": "bounded least squares re-run from the calibrated set (max_nfev "
+        f"{max_nfev}); weights of the shipped calibration unless the study changes them",
+        "rows": rows,
+        "any_meets_points_and_sections": bool(both),
+        "most_done_when_met": {"label": best["label"], "n_met": best["n_done_when_met"]},
+    }
