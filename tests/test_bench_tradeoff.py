@@ -13,7 +13,12 @@ from dmfcflow.bench.calibration import (
 )
 from dmfcflow.bench.calibration_report import done_when
 from dmfcflow.bench.identifiability import bound_check
-from dmfcflow.bench.tradeoff import FREED_PARAMETERS, POINTS_FIRST_FACTOR, weight_front
+from dmfcflow.bench.tradeoff import (
+    FREED_PARAMETERS,
+    POINTS_FIRST_FACTOR,
+    concentration_response,
+    weight_front,
+)
 
 P = load_bench_parameters()
 FREE = tuple(P.provenance["free_parameters"])
@@ -66,3 +71,18 @@ def test_points_first_set_meets_points_but_not_sections():
     assert d["ocv_ok"] and d["air_effect_ok"] and d["bounds_ok"]
     default = done_when(evaluate(P), P, FREE)
     assert not default["point_rms_ok"] and default["section_max_outside_V"] < 0.020
+
+
+def test_bench_loss_at_0p02_falls_with_methanol_where_the_papers_does_not():
+    """The binding conflict: from 0.5 M (case 2) to 1.2 M (the GA left section) the
+    paper keeps the loss from open circuit at 0.02 A/cm2 (>= 0.16 V), the bench's
+    (mixed-potential cathode) falls, in every shipped parameter set."""
+    for name in (None, "bench_v1", "bench_v2_points_first"):
+        rows = {r["label"]: r for r in concentration_response(load_bench_parameters(name))}
+        assert rows["ga_left"]["loss_bench_V"] < rows["regular"]["loss_bench_V"]
+        assert rows["regular"]["loss_bench_V"] < rows["case_2"]["loss_bench_V"]
+        # the bench's voltages are its own: loss = its OCV - its V
+        r = rows["case_2"]
+        assert r["loss_bench_V"] == pytest.approx(r["ocv_bench_V"] - r["V_bench_V"])
+    assert rows["regular"]["loss_paper_V"] > rows["case_2"]["loss_paper_V"] + 0.02
+    assert rows["ga_left"]["loss_paper_V"] > rows["case_2"]["loss_paper_V"]

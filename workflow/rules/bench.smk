@@ -34,7 +34,7 @@ rule bench_calibrate:
         # target groups switched off ("a+b" = together), seeded multi-start
         tradeoff={
             "point_factors": [1, 4, 7, 16],
-            "groups": ["sections", "ocv", "effects+air+reach"],
+            "groups": ["points", "sections", "ocv", "effects+air+reach"],
             "n_starts": 3,
             "seed": 11,
             "max_nfev": 200,

@@ -31,13 +31,17 @@ import numpy as np
 
 from dmfcflow.bench.calibration import (
     FREE_PARAMETERS,
+    PAPER_TARGETS,
     TARGET_WEIGHTS,
     calibrate,
     scaled_bounds,
     unpack,
 )
 from dmfcflow.bench.calibration_report import done_when
+from dmfcflow.bench.channel import solve
 from dmfcflow.bench.parameters import BenchParameters
+from dmfcflow.model.parameters import published_parameters
+from dmfcflow.model.semi_empirical import open_circuit_voltage
 
 #: Fixed parameters of the shipped set with a wide literature range, freed in study 3:
 #: name -> (lower, upper, log-scaled?), sources in ``parameters.PARAMETER_INFO``.
@@ -125,10 +129,56 @@ def multistart(params: BenchParameters, n_starts: int, seed: int, max_nfev: int)
     return rows
 
 
+#: The targets of the binding conflict at j = 0.02 A/cm2 (label, kind): Table 2 case 2
+#: (0.5 M), the regular optimum's end (0.6 M), the starts of the 1.2 M and 1.1 M sections.
+CONFLICT_TARGETS = (
+    ("case_2", "point"),
+    ("regular", "point"),
+    ("ga_left", "section"),
+    ("tight_left", "section"),
+)
+
+
+def concentration_response(params: BenchParameters, j_A_cm2: float = 0.02) -> list[dict]:
+    """Voltage (V) at ``j`` and the loss from open circuit at the targets of
+    :data:`CONFLICT_TARGETS`: the paper's (stated voltage, or the band's upper edge for a
+    section start, against its open-circuit sub-model) beside the bench's (against its own
+    open-circuit voltage). The paper keeps the loss at 0.16-0.18 V or more from 0.5 to
+    1.2 M; the bench's falls with C_M (more crossover: a cathode already polarised)."""
+    points = {(t[0], t[2]): t for t in PAPER_TARGETS["points"]}
+    sections = {t[0]: t for t in PAPER_TARGETS["sections"]}
+    rows = []
+    for label, kind in CONFLICT_TARGETS:
+        if kind == "point":
+            _, x, _, V_paper, where = points[label, j_A_cm2]
+            bound = "stated"
+        else:
+            _, x, _, band, where = sections[label]
+            V_paper, bound = band[1], "at most (band's upper edge)"
+        T, C, FM, FA = x
+        sol = solve(np.array([0.0, j_A_cm2]), T, C, FM, FA, params)
+        ocv_paper = float(open_circuit_voltage(T, C, FA, published_parameters()))
+        rows.append(
+            {
+                "label": label,
+                "where": where,
+                "operating_point": list(x),
+                "j_A_cm2": j_A_cm2,
+                "V_paper_V": float(V_paper),
+                "paper_bound": bound,
+                "loss_paper_V": ocv_paper - float(V_paper),
+                "V_bench_V": float(sol.V_V[1]),
+                "ocv_bench_V": float(sol.V_V[0]),
+                "loss_bench_V": float(sol.V_V[0] - sol.V_V[1]),
+            }
+        )
+    return rows
+
+
 def tradeoff_report(
     params: BenchParameters,
     point_factors=(1, 4, 8, 16),
-    groups=("sections", "ocv", "effects+air+reach"),
+    groups=("points", "sections", "ocv", "effects+air+reach"),
     n_starts: int = 3,
     seed: int = 11,
     max_nfev: int = 200,
@@ -153,5 +203,6 @@ def tradeoff_report(
         f"{max_nfev}); weights of the shipped calibration unless the study changes them",
         "rows": rows,
         "any_meets_points_and_sections": bool(both),
+        "concentration_response_at_0p02": concentration_response(params),
         "most_done_when_met": {"label": best["label"], "n_met": best["n_done_when_met"]},
     }
