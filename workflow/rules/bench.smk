@@ -35,7 +35,7 @@ rule bench_calibrate:
         tradeoff={
             "point_factors": [1, 4, 7, 16],
             "groups": ["points", "sections", "ocv", "effects+air+reach"],
-            "n_starts": 3,
+            "n_starts": 4,
             "seed": 11,
             "max_nfev": 200,
         },

@@ -13,8 +13,8 @@ numbers of every optimum:
    the group that binds the point voltages;
 3. **freed parameters**: the fixed parameters with wide literature ranges
    (:data:`FREED_PARAMETERS`) calibrated as well;
-4. **multi-start**: seeded uniform starts inside the literature bounds (is the
-   calibration's optimum the best one of this physics?).
+4. **multi-start**: seeded starts scattered about the optimum inside the literature
+   bounds (is there a better optimum of this physics nearby?).
 
 The physics behind the result (docs/bench.md): the paper's point voltages fall by
 41 mV at 0.02 A/cm2 from 0.5 M (case 2) to 0.6 M (the regular optimum), and the
@@ -34,6 +34,7 @@ from dmfcflow.bench.calibration import (
     PAPER_TARGETS,
     TARGET_WEIGHTS,
     calibrate,
+    pack,
     scaled_bounds,
     unpack,
 )
@@ -115,19 +116,32 @@ def freed_parameters(params: BenchParameters, max_nfev: int) -> list[dict]:
     return [row]
 
 
+#: Half-width of the multi-start perturbations, as a fraction of each literature range
+#: in scaled coordinates (log for log-scaled parameters). Uniform starts over the whole
+#: ranges land mostly where the bench cannot deliver the targets' currents at all (every
+#: target on the limited-current wall), so the starts scatter about the optimum instead.
+MULTISTART_SPREAD = 0.25
+
+
 def multistart(params: BenchParameters, n_starts: int, seed: int, max_nfev: int) -> list[dict]:
-    """Study 4: re-calibrate from ``n_starts`` seeded uniform starts (the middle 70 % of
-    every literature range, in scaled coordinates)."""
+    """Study 4: re-calibrate from ``n_starts`` seeded starts scattered uniformly by
+    +-:data:`MULTISTART_SPREAD` of every range about ``params`` (kept 2 % inside)."""
     names = tuple(FREE_PARAMETERS)
     lo, hi = scaled_bounds(names)
+    centre = pack(params, names)
     rng = np.random.default_rng(seed)
     rows = []
     for k in range(n_starts):
-        theta = lo + (hi - lo) * rng.uniform(0.15, 0.85, size=len(names))
+        step = (hi - lo) * rng.uniform(-MULTISTART_SPREAD, MULTISTART_SPREAD, size=len(names))
+        theta = np.clip(centre + step, lo + 0.02 * (hi - lo), hi - 0.02 * (hi - lo))
         res = calibrate(unpack(theta, names, params), names, max_nfev=max_nfev)
         rows.append(_row("multistart", f"start {k} (seed {seed})", res, FREE_PARAMETERS))
     return rows
 
+
+#: Cost above which an optimum has its targets on the limited-current wall (a limited
+#: request is a residual of about 1 V against scales of 2-30 mV).
+LIMIT_WALL_COST = 1.0e3
 
 #: The targets of the binding conflict at j = 0.02 A/cm2 (label, kind): Table 2 case 2
 #: (0.5 M), the regular optimum's end (0.6 M), the starts of the 1.2 M and 1.1 M sections.
@@ -179,17 +193,21 @@ def tradeoff_report(
     params: BenchParameters,
     point_factors=(1, 4, 8, 16),
     groups=("points", "sections", "ocv", "effects+air+reach"),
-    n_starts: int = 3,
+    n_starts: int = 4,
     seed: int = 11,
     max_nfev: int = 200,
 ) -> dict:
-    """All four studies from ``params`` (the calibrated set) and what they conclude."""
+    """All four studies from ``params`` (the calibrated set) and what they conclude;
+    ``n_done_when_met`` of a row counts six checks (point RMS, worst point, sections,
+    open circuit, air flow, bounds)."""
+    starts = multistart(params, n_starts, seed, max_nfev)
     rows = (
         weight_front(params, point_factors, max_nfev)
         + target_subsets(params, groups, max_nfev)
         + freed_parameters(params, max_nfev)
-        + multistart(params, n_starts, seed, max_nfev)
+        + starts
     )
+    own = calibrate(params, tuple(FREE_PARAMETERS), max_nfev=max_nfev)
     both = [
         r
         for r in rows
@@ -203,6 +221,12 @@ def tradeoff_report(
         f"{max_nfev}); weights of the shipped calibration unless the study changes them",
         "rows": rows,
         "any_meets_points_and_sections": bool(both),
+        "multistart_summary": {
+            "calibrated_cost": float(own.cost),
+            "best_start_cost": min(r["cost"] for r in starts) if starts else None,
+            # a start that ends with the targets' currents beyond the bench's limit
+            "n_starts_on_the_limit_wall": sum(r["cost"] > LIMIT_WALL_COST for r in starts),
+        },
         "concentration_response_at_0p02": concentration_response(params),
         "most_done_when_met": {"label": best["label"], "n_met": best["n_done_when_met"]},
     }
