@@ -22,13 +22,13 @@ P = load_bench_parameters()
 V1 = load_bench_parameters("bench_v1")
 FREE = tuple(P.provenance["free_parameters"])
 STORED = P.provenance["calibration"]
-#: The point-voltage limits the physics reaches (issue 11 asks RMS <= 25 mV and each
-#: <= 50 mV; the paper's Table 2 case 2 at 0.02 A/cm2 cannot be met together with case 1,
-#: the regular optimum and the open-circuit sub-model: see the calibration report).
+#: The point-voltage limits of the shipped calibration (issue 11 asks RMS <= 25 mV and
+#: each <= 50 mV; the points and the section ends cannot both be met, the trade-off of
+#: dmfcflow.bench.tradeoff and docs/bench.md: bench_v2 keeps the sections close).
 POINT_RMS_LIMIT_V = 0.031
 POINT_MAX_LIMIT_V = 0.057
 #: Section ends: 7 of 10 inside; three starts at 0.02-0.035 A/cm2 sit 12-18 mV above their
-#: band (the same too-flat concentration response as the point misses); asked: <= 10 mV.
+#: band (the loss at 0.02 A/cm2 falls with C_M, docs/bench.md); asked: <= 10 mV.
 SECTION_LIMIT_V = 0.019
 
 

@@ -57,7 +57,12 @@ rule bench_paper_comparison:
         "../envs/dmfcflow.yaml"
     params:
         # label -> bench parameter set (a shipped name or a path)
-        sets={"v1": "bench_v1", "v2": BENCH_PARAMETERS},
+        # (v2_points_first: the point-weighted end of the calibration trade-off)
+        sets={
+            "v1": "bench_v1",
+            "v2": BENCH_PARAMETERS,
+            "v2_points_first": "bench_v2_points_first",
+        },
     script:
         "../scripts/bench_paper_comparison.py"
 

@@ -126,9 +126,9 @@ def parameter_rows(params, names) -> list[dict]:
 def implied_losses(j_A_cm2: float = 0.02) -> list[dict]:
     """Loss from open circuit to ``j`` implied by the paper: its OCV sub-model minus each
     stated point voltage at ``j`` (V). Case 1 (0.25 M) loses about twice what case 2
-    (0.5 M) and the regular optimum (0.6 M) lose, yet its OCV is the highest; with one
-    crossover and one methanol supply behind both the OCV and the load losses, the bench
-    cannot get all three (the remaining point misses of the calibration)."""
+    (0.5 M) and the regular optimum (0.6 M) lose; the regular optimum loses more than
+    case 2. Which targets bind, with the bench's own losses beside the paper's:
+    :mod:`dmfcflow.bench.tradeoff` (docs/bench.md)."""
     from dmfcflow.model.parameters import published_parameters
     from dmfcflow.model.semi_empirical import open_circuit_voltage
 
