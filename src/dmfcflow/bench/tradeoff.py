@@ -22,7 +22,8 @@ sections at 1.1-1.2 M must sit below 0.345-0.36 V there, while its open-circuit
 sub-model falls by only 102 mV per e-fold of C_M. In the bench, as in any mixed-potential
 cell, the loss from open circuit to a load falls with the methanol concentration (more
 crossover current: the cathode is already polarised; more methanol: a faster anode), so
-a steep voltage fall with C_M under load costs the sections or the open-circuit voltage.
+it meets either the points at 0.5-0.6 M or the section starts at 1.1-1.2 M, not both
+(:func:`concentration_response`).
 """
 
 from __future__ import annotations
