@@ -30,6 +30,15 @@ rule bench_calibrate:
         # profile intervals: trial points per side and evaluations per re-optimisation
         profile_points=4,
         profile_nfev=20,
+        # trade-off studies (dmfcflow.bench.tradeoff): point-weight factors of the front,
+        # target groups switched off ("a+b" = together), seeded multi-start
+        tradeoff={
+            "point_factors": [1, 4, 7, 16],
+            "groups": ["points", "sections", "ocv", "effects+air+reach"],
+            "n_starts": 4,
+            "seed": 11,
+            "max_nfev": 200,
+        },
     script:
         "../scripts/bench_calibrate.py"
 
@@ -48,7 +57,12 @@ rule bench_paper_comparison:
         "../envs/dmfcflow.yaml"
     params:
         # label -> bench parameter set (a shipped name or a path)
-        sets={"v1": "bench_v1", "v2": BENCH_PARAMETERS},
+        # (v2_points_first: the point-weighted end of the calibration trade-off)
+        sets={
+            "v1": "bench_v1",
+            "v2": BENCH_PARAMETERS,
+            "v2_points_first": "bench_v2_points_first",
+        },
     script:
         "../scripts/bench_paper_comparison.py"
 
