@@ -260,9 +260,9 @@ def test_workflow_refuses_a_config_file_with_a_duplicate_key(tmp_path):
     assert "duplicate key 'reports'" in proc.stdout + proc.stderr
 
 
-# Params that are already a shell-quoted argument list: papermill_parameters (common.smk)
-# joins `-p NAME PATH` pairs with every PATH through shlex.quote.
-PREQUOTED = {"params.paths"}
+# Params that are already a shell-quoted argument list (none since the reports render
+# in a script job, dmfcflow.report.render).
+PREQUOTED: set[str] = set()
 
 
 def test_every_value_in_a_shell_line_is_quoted():

@@ -3,6 +3,7 @@ tests run with, and creatable without the repository installed beside it."""
 
 from __future__ import annotations
 
+import re
 import tomllib
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -68,12 +69,30 @@ def test_the_pins_are_the_versions_the_tests_run_with():
         )
 
 
-def test_every_papermill_job_gets_the_package_through_pythonpath():
+def test_report_kernel_gets_the_package_through_pythonpath(monkeypatch):
     """Under --sdm conda Snakemake clears PYTHONPATH and the env lacks dmfcflow: a report
-    kernel imports the package only through the PYTHONPATH its shell line sets."""
-    rules = (ROOT / "workflow" / "rules").glob("*.smk")
-    lines = [line for path in rules for line in path.read_text().splitlines()]
-    papermill = [i for i, line in enumerate(lines) if line.strip().startswith('" papermill ')]
-    assert papermill, "no papermill job found"
-    for i in papermill:
-        assert "PYTHONPATH={params.package_path:q}" in lines[i - 1] + lines[i], lines[i]
+    kernel imports the package only through the PYTHONPATH the render job gives it."""
+    import os
+
+    import dmfcflow
+    from dmfcflow.report.render import PACKAGE_PARENT, kernel_environment
+
+    assert (
+        Path(PACKAGE_PARENT, "dmfcflow", "__init__.py").resolve()
+        == Path(dmfcflow.__file__).resolve()
+    )
+    env = kernel_environment({"PATH": "/bin"})
+    assert env["PYTHONPATH"] == PACKAGE_PARENT and env["PATH"] == "/bin"
+    env = kernel_environment({"PYTHONPATH": os.pathsep.join(["/x", PACKAGE_PARENT])})
+    assert env["PYTHONPATH"].split(os.pathsep) == [PACKAGE_PARENT, "/x"]
+
+
+def test_every_report_job_renders_through_the_package():
+    """No report rule runs papermill or nbconvert from a shell line (which would lose
+    the kernel's PYTHONPATH); each uses the render script."""
+    text = "\n".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
+    shell_lines = [
+        line for line in text.splitlines() if re.match(r'\s*"\s*(papermill|jupyter) ', line)
+    ]
+    assert not shell_lines, shell_lines
+    assert text.count('"../scripts/render_report.py"') == 2

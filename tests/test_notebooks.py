@@ -135,10 +135,8 @@ def test_notebook_reads_exactly_its_rules_inputs(notebook, rules):
     for name, pattern in inputs.items():
         assert isinstance(pattern, str), f"{rule.name}: input {name} must be one file"
         assert path_params[name] == pattern.format(scenario="paper_baseline"), name
-    assert "{params.paths}" in rule.shellcmd  # every named input, as -p NAME PATH
-    assert rule.params.paths.__name__ == "papermill_parameters"
-    if "scenario" in params:
-        assert "-r scenario {wildcards.scenario:q}" in rule.shellcmd
+    # every named input is passed by name (papermill_parameters, common.smk)
+    assert rule.params.parameters.__name__ == "papermill_parameters"
 
 
 @pytest.mark.parametrize("notebook", sorted(NOTEBOOKS))
@@ -160,3 +158,45 @@ def test_contents_link_every_section(notebook):
     first_code = next(i for i, c in enumerate(nb.cells) if c.cell_type == "code")
     assert nb.cells.index(next(c for c in nb.cells if c.source in tocs)) < first_code
     assert headings[0] == "Summary", f"{notebook} opens with its summary"
+
+
+def test_render_report_runs_papermill_and_nbconvert_in_one_job(tmp_path):
+    """dmfcflow.report.render: the parameters reach the notebook by name, the HTML hides
+    the code (nbconvert --no-input), uses the self-contained template and is the same
+    bytes on a second run."""
+    import nbformat
+
+    from dmfcflow.report.render import render_report
+
+    nb = nbformat.v4.new_notebook()
+    params = nbformat.v4.new_code_cell('label = "default"\nempty = "x"')
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [
+        params,
+        nbformat.v4.new_code_cell('print(f"label={label} empty={empty!r}")'),
+        nbformat.v4.new_code_cell(
+            "import pandas as pd\nfrom dmfcflow.report.tables import table\n"
+            'table(pd.DataFrame({"V_V": [0.3, 0.25]}))'
+        ),
+    ]
+    nb.metadata["kernelspec"] = {
+        "name": "python3",
+        "display_name": "Python 3",
+        "language": "python",
+    }
+    source = tmp_path / "n.ipynb"
+    nbformat.write(nb, source)
+    out_nb, out_html = tmp_path / "out.ipynb", tmp_path / "out.html"
+    args = ({"label": "given", "empty": ""}, "python3", ROOT / "workflow/notebooks/report.html.j2")
+    render_report(source, out_nb, out_html, *args, cwd=tmp_path)
+    html = out_html.read_text()
+    # the same inputs, the same bytes (no random table or cell ids)
+    render_report(source, tmp_path / "again.ipynb", tmp_path / "again.html", *args, cwd=tmp_path)
+    assert (tmp_path / "again.html").read_text() == html
+    assert "<table" in html
+    assert "label=given empty=&#39;&#39;" in html or "label=given empty=''" in html
+    assert "print(f" not in html  # inputs hidden
+    assert "require.js" not in html and "mathjax" not in html.lower()
+    assert not Path(str(out_html) + ".tmp").exists()
+    executed = nbformat.read(out_nb, as_version=4)
+    assert any("injected-parameters" in c.metadata.get("tags", []) for c in executed.cells)

@@ -5,8 +5,8 @@
 # `pip install -e ".[test]"`; tests/test_envs.py checks every pin against pyproject.toml
 # and against the test environment). dmfcflow's own code is not installed here: a
 # script job finds the package the Snakefile imported on the search path Snakemake hands
-# it, and the report jobs get it through PYTHONPATH (common.smk, PACKAGE_PATH), so a job
-# always runs the package files that its rule declares as code inputs.
+# it, and a report job hands the same folder to its notebook kernel as PYTHONPATH
+# (dmfcflow.report.render), so a job always runs the package files that its rule declares as code inputs.
 channels:
   - conda-forge
   - nodefaults

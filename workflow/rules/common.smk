@@ -1,7 +1,6 @@
 # Helpers shared by all stage files: configuration checks, the path of every result
 # artifact (defined here once; rules, scripts and notebooks get paths from these), and
 # targets. Contents of the artifacts: docs/output_contract.md.
-import shlex
 from importlib.resources import files
 from pathlib import Path
 
@@ -199,11 +198,11 @@ def package_code(script):
     return [local(path) for path in package_sources(WORKFLOW_DIR / folder / script)]
 
 
-# The folder holding the dmfcflow package the Snakefile imported. Script jobs find it on
-# the search path Snakemake hands them; the report jobs (papermill kernels) get it as
-# PYTHONPATH, which Snakemake clears under --sdm conda (workflow/envs/dmfcflow.yaml does
-# not install dmfcflow), so every job runs the files its rule declares as code.
-PACKAGE_PATH = str(package_root().parent)
+def report_code(notebook):
+    """The package files a report job runs: those of its script (render_report.py) and
+    those the notebook imports, each once."""
+    files = package_code("render_report.py") + package_code(notebook)
+    return list({str(path): path for path in files}.values())
 
 
 def workflow_file(relative):
@@ -295,18 +294,21 @@ OPTIONAL_REPORT_INPUTS = {
 
 
 def papermill_parameters(wildcards, input):
-    """`-p NAME PATH` for every named input but the notebook, its code and the HTML
-    template: a report notebook reads exactly its rule's declared inputs, each passed as
-    a papermill parameter; `-p NAME ''` for each of its OPTIONAL_REPORT_INPUTS the rule
-    lacks (its stage is skipped)."""
+    """The papermill parameters of a report job: every named input but the notebook, its
+    code and the HTML template, by name (a report notebook reads exactly its rule's
+    declared inputs); "" for each of its OPTIONAL_REPORT_INPUTS the rule lacks (its stage
+    is skipped); and the scenario wildcard, if the rule has one."""
     names = set(input.keys())
-    given = [
-        f"-p {name} {shlex.quote(str(path))}"
+    given = {
+        name: str(path)
         for name, path in input.items()
         if name not in ("notebook", "code", "template")
-    ]
+    }
     optional = OPTIONAL_REPORT_INPUTS[Path(input.notebook).name]
-    return " ".join(given + [f"-p {n} ''" for n in optional if n not in names])
+    given.update({n: "" for n in optional if n not in names})
+    if "scenario" in wildcards.keys():
+        given["scenario"] = wildcards.scenario
+    return given
 
 
 # Robust strategies (workflow/rules/deployment.smk, docs/deployment.md): the uncertainty

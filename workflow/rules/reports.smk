@@ -1,6 +1,7 @@
 # Stage 11: the headline numbers (summary.json) and the papermill-executed reports.
 # A report notebook reads exactly its rule's named inputs, each passed to it as a
-# papermill parameter of the same name (papermill_parameters in common.smk);
+# papermill parameter of the same name (papermill_parameters in common.smk; one
+# process runs papermill and nbconvert: dmfcflow.report.render);
 # tests/test_notebooks.py checks the notebooks against these rules. The HTML is rendered
 # with notebooks/report.html.j2 (self-contained: it fetches nothing from the net).
 
@@ -83,7 +84,7 @@ rule render_scenario_report:
             },
         ),
         notebook=workflow_file("notebooks/scenario.ipynb"),
-        code=package_code("notebooks/scenario.ipynb"),
+        code=report_code("notebooks/scenario.ipynb"),
         # nbconvert's HTML template: nothing loaded from the net, figures with alt text
         template=workflow_file("notebooks/report.html.j2"),
         summary=SCENARIO_SUMMARY,
@@ -99,18 +100,10 @@ rule render_scenario_report:
         "../envs/dmfcflow.yaml"
     params:
         kernel=config["reports"]["kernel"],
-        paths=papermill_parameters,
-        report_dir=lambda wildcards, output: str(Path(output.html).parent),
-        # a function: the notebook's code inputs lie under PACKAGE_PATH, and a plain
-        # string prefix of input paths is linted as a hardcoded path
-        package_path=lambda wildcards: PACKAGE_PATH,
-    shell:
-        "(PYTHONPATH={params.package_path:q}"
-        " papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
-        " -r scenario {wildcards.scenario:q} {params.paths} --cwd . --no-progress-bar"
-        " && jupyter nbconvert --to html --no-input --template-file {input.template:q}"
-        " {output.notebook:q}"
-        " --output-dir {params.report_dir:q}) > {log:q} 2>&1"
+        # every named input by name, "" for a skipped stage's, the scenario wildcard
+        parameters=papermill_parameters,
+    script:
+        "../scripts/render_report.py"
 
 
 rule render_campaign_report:
@@ -138,7 +131,7 @@ rule render_campaign_report:
             {"step_response": RESPONSE_TABLE, "step_response_figure": RESPONSE_FIGURE},
         ),
         notebook=workflow_file("notebooks/campaign.ipynb"),
-        code=package_code("notebooks/campaign.ipynb"),
+        code=report_code("notebooks/campaign.ipynb"),
         # nbconvert's HTML template: nothing loaded from the net, figures with alt text
         template=workflow_file("notebooks/report.html.j2"),
         summary=SUMMARY,
@@ -159,18 +152,10 @@ rule render_campaign_report:
         "../envs/dmfcflow.yaml"
     params:
         kernel=config["reports"]["kernel"],
-        paths=papermill_parameters,
-        report_dir=lambda wildcards, output: str(Path(output.html).parent),
-        # a function: the notebook's code inputs lie under PACKAGE_PATH, and a plain
-        # string prefix of input paths is linted as a hardcoded path
-        package_path=lambda wildcards: PACKAGE_PATH,
-    shell:
-        "(PYTHONPATH={params.package_path:q}"
-        " papermill {input.notebook:q} {output.notebook:q} -k {params.kernel:q}"
-        " {params.paths} --cwd . --no-progress-bar"
-        " && jupyter nbconvert --to html --no-input --template-file {input.template:q}"
-        " {output.notebook:q}"
-        " --output-dir {params.report_dir:q}) > {log:q} 2>&1"
+        # every named input by name, "" for a skipped stage's, the scenario wildcard
+        parameters=papermill_parameters,
+    script:
+        "../scripts/render_report.py"
 
 
 STAGE_TARGETS["reports"] = [

@@ -12,6 +12,7 @@ failed, infeasible), so that a flag reads without colour too.
 
 from __future__ import annotations
 
+import hashlib
 import html
 import math
 import re
@@ -287,7 +288,12 @@ def table(
         reasons = flags.reindex(frame.index).fillna("").astype(str)
         marks = reasons.map(lambda r: f"{FLAG_MARK} {r}" if r else OK_MARK)
         text.insert(0, "check", marks)
-    styler = text.style.hide(axis="index").set_table_attributes('class="dataframe report"')
+    from pandas.io.formats.style import Styler
+
+    # a uuid from the content (pandas draws a random one): the same report, the same bytes
+    uuid = hashlib.sha256((text.to_csv() + caption).encode()).hexdigest()[:8]
+    styler = Styler(text, uuid=uuid).hide(axis="index")
+    styler = styler.set_table_attributes('class="dataframe report"')
     styler = styler.set_table_styles(
         [
             {"selector": "th", "props": "text-align: left; vertical-align: bottom"},
