@@ -37,7 +37,7 @@ set-resources:
   fit_model:
     runtime: 30
     mem_mb: 4000
-  strategy_solve:
+  strategy_scenario:
     runtime: 30
   strategy_certify:
     runtime: 30
@@ -77,17 +77,13 @@ groups:
   sensitivity_main_effects: checks
   sensitivity_model: checks
   sensitivity_paper_comparison: checks
-  strategy_solve: scenario
+  strategy_scenario: scenario
   strategy_certify: scenario
-  strategy_curves: scenario
-  strategy_plant_check: scenario
-  analysis_mechanism: scenario
   analysis_efficiency: report
   scenario_summary: report
   strategy_overview: report
   strategy_front: scenario
-  deployment_schedule: report
-  deployment_dynamics: report
+  deployment_scenario: report
   deployment_lifetime: report
   deployment_select: report
   render_scenario_report: report

@@ -56,39 +56,6 @@ rule analysis_efficiency_validation:
         "../scripts/analysis_efficiency_validation.py"
 
 
-rule analysis_mechanism:
-    input:
-        code=package_code("analysis_mechanism.py"),
-        bench=BENCH_PARAMETERS,
-        regular=strategy_results(["regular"]),
-        adaptive=strategy_results(["adaptive"]),
-    output:
-        table=MECHANISM_TABLE,
-        profiles=MECHANISM_PROFILES,
-        figure=report(
-            MECHANISM_FIGURE,
-            caption="../report/analysis_mechanism.rst",
-            category="09 Mechanism",
-            subcategory="{scenario}",
-        ),
-        profiles_figure=report(
-            PROFILES_FIGURE,
-            caption="../report/analysis_profiles.rst",
-            category="09 Mechanism",
-            subcategory="{scenario}",
-        ),
-    log:
-        logfile("analysis/{scenario}/mechanism.log"),
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        scenario=lambda wildcards: wildcards.scenario,
-        algorithms=ALGORITHMS,
-        degradation_h=config["degradation"]["reference_time_h"],
-    script:
-        "../scripts/analysis_mechanism.py"
-
-
 rule analysis_response:
     input:
         code=package_code("analysis_response.py"),

@@ -38,13 +38,42 @@ rule fit_uncertainty:
         "../scripts/fit_uncertainty.py"
 
 
-rule deployment_schedule:
+def load_cycle_outputs():
+    """Named outputs of every load profile's series, metrics, switches and figure."""
+    outputs = {}
+    for name in PROFILES:
+        outputs[f"series_{name}"] = f"{DYNAMICS_DIR}/{name}.csv"
+        outputs[f"metrics_{name}"] = f"{DYNAMICS_DIR}/{name}_metrics.csv"
+        outputs[f"switches_{name}"] = f"{DYNAMICS_DIR}/{name}_switches.csv"
+        outputs[f"figure_{name}"] = report(
+            f"{DYNAMICS_DIR}/{name}.png",
+            caption="../report/deployment_dynamics.rst",
+            category="11 Deployment",
+            subcategory="{scenario}",
+        )
+    return outputs
+
+
+# One job per scenario: the controller schedules of every strategy, then (where the data
+# allow load cycles) every load profile played with the compared schedules on the bench
+# dynamics (dmfcflow.strategy.deployment_job). Editing a load profile reruns this job
+# of every scenario, and no solve.
+rule deployment_scenario:
     input:
         unpack(uncertainty_inputs),
-        code=package_code("deployment_schedule.py"),
+        **if_stage(
+            "load_cycles",
+            {
+                "bench": BENCH_PARAMETERS,
+                "crossover": CROSSOVER_MODEL,
+                "cell": raw_file("cell", "yaml"),
+            },
+        ),
+        code=package_code("deployment_scenario.py"),
         coefficients=ACTIVE_COEFFICIENTS,
         strategies=strategy_files,
     output:
+        **if_stage("load_cycles", load_cycle_outputs()),
         schedules=schedule_files(KINDS, ext="csv"),
         documents=schedule_files(KINDS, ext="json"),
         switches=f"{SCHEDULE_DIR}/switches.csv",
@@ -56,7 +85,7 @@ rule deployment_schedule:
             subcategory="{scenario}",
         ),
     log:
-        logfile("deployment/{scenario}/schedule.log"),
+        logfile("deployment/{scenario}/deployment.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
@@ -64,40 +93,15 @@ rule deployment_schedule:
         actuators=config["actuators"],
         robustness=lambda w: robustness_params(w.scenario),
         settle_fraction=config["deployment"]["settle_fraction"],
-    script:
-        "../scripts/deployment_schedule.py"
-
-
-rule deployment_dynamics:
-    input:
-        code=package_code("deployment_dynamics.py"),
-        schedules=lambda w: schedule_files(COMPARED, scenario=w.scenario),
-        bench=BENCH_PARAMETERS,
-        crossover=CROSSOVER_MODEL,
-        cell=raw_file("cell", "yaml"),
-    output:
-        series=f"{DYNAMICS_DIR}/{{profile}}.csv",
-        metrics=f"{DYNAMICS_DIR}/{{profile}}_metrics.csv",
-        switches=f"{DYNAMICS_DIR}/{{profile}}_switches.csv",
-        figure=report(
-            f"{DYNAMICS_DIR}/{{profile}}.png",
-            caption="../report/deployment_dynamics.rst",
-            category="11 Deployment",
-            subcategory="{scenario}",
-        ),
-    log:
-        logfile("deployment/{scenario}/dynamics_{profile}.log"),
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        profile=lambda w: config["load_profiles"][w.profile],
+        # the kinds played on the load cycles, and the load profiles
+        compared=COMPARED,
+        algorithms=ALGORITHMS,
+        profiles=if_stage("load_cycles", config["load_profiles"]),
         scenario=lambda w: scenario_requirement(w.scenario),
-        actuators=config["actuators"],
         LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
         degradation_h=config["degradation"]["reference_time_h"],
-        settle_fraction=config["deployment"]["settle_fraction"],
     script:
-        "../scripts/deployment_dynamics.py"
+        "../scripts/deployment_scenario.py"
 
 
 rule deployment_lifetime:

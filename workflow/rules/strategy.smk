@@ -4,38 +4,83 @@
 # so editing one scenario reruns only that scenario's jobs and the summary.
 
 
-rule strategy_solve:
+# One job per scenario: every kind with GA and PSO, then the curves, the bench check and
+# the mechanism of those strategies (dmfcflow.strategy.scenario_job). Editing a scenario
+# reruns only its job; editing the eq. 2 weights reruns every scenario's job.
+rule strategy_scenario:
     input:
         unpack(uncertainty_inputs),
-        code=package_code("strategy_solve.py"),
+        **if_stage("plant", {"bench": BENCH_PARAMETERS}),
+        code=package_code("strategy_scenario.py"),
         # the ensemble and mismatch of the robust band (none for a manual margin_pct)
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=lambda w: objective_inputs(w),
+        # the virtual bench of the plant check and the mechanism, where a plant runs
     output:
-        f"{STRATEGY_DIR}/{{kind}}_{{algorithm}}.json",
+        **if_stage(
+            "plant",
+            {
+                "plant": PLANT_CHECK,
+                "mechanism": MECHANISM_TABLE,
+                "mechanism_profiles": MECHANISM_PROFILES,
+                "mechanism_figure": report(
+                    MECHANISM_FIGURE,
+                    caption="../report/analysis_mechanism.rst",
+                    category="09 Mechanism",
+                    subcategory="{scenario}",
+                ),
+                "profiles_figure": report(
+                    PROFILES_FIGURE,
+                    caption="../report/analysis_profiles.rst",
+                    category="09 Mechanism",
+                    subcategory="{scenario}",
+                ),
+            },
+        ),
+        strategies=strategy_results(KINDS),
+        curves=CURVES,
+        figure=report(
+            STRATEGIES_FIGURE,
+            caption="../report/strategy_curves.rst",
+            category="06 Strategies",
+            subcategory="{scenario}",
+        ),
+        convergence=report(
+            CONVERGENCE_FIGURE,
+            caption="../report/strategy_convergence.rst",
+            category="06 Strategies",
+            subcategory="{scenario}",
+        ),
+        power=report(
+            POWER_FIGURE,
+            caption="../report/strategy_power.rst",
+            category="06 Strategies",
+            subcategory="{scenario}",
+        ),
     log:
-        logfile("strategy/{scenario}/{kind}_{algorithm}.log"),
+        logfile("strategy/{scenario}/strategies.log"),
     conda:
         "../envs/dmfcflow.yaml"
     params:
+        kinds=KINDS,
+        algorithms=ALGORITHMS,
         optimisation={
             k: config["optimisation"][k]
             for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts")
         },
-        # the eq. 2 weights reach the adaptive jobs only, so editing them reruns no regular solve
-        weights=lambda w: (
-            {k: config["optimisation"][k] for k in ("w1", "w2")}
-            if w.kind != "regular"
-            else {}
-        ),
+        # the eq. 2 weights, given to the adaptive kinds only
+        weights={k: config["optimisation"][k] for k in ("w1", "w2")},
         scenario=lambda w: scenario_requirement(w.scenario),
         # collapsed onto the value of a factor constant in the data (common.smk)
         bounds=STRATEGY_BOUNDS,
         robustness=lambda w: robustness_params(w.scenario),
-        adjustable=lambda w: adjustable_params(w.kind),
+        adjustable=adjustable_params("adaptive"),
         objective=lambda w: objective_params(w),
+        reference_cases=config["reference_cases"],
+        # the model is compensated to this cell age, so the bench runs at it too
+        degradation_h=config["degradation"]["reference_time_h"],
     script:
-        "../scripts/strategy_solve.py"
+        "../scripts/strategy_scenario.py"
 
 
 rule strategy_certify:
@@ -73,79 +118,6 @@ rule strategy_certify:
         objective=lambda w: objective_params(w),
     script:
         "../scripts/strategy_certify.py"
-
-
-rule strategy_curves:
-    input:
-        code=package_code("strategy_curves.py"),
-        coefficients=ACTIVE_COEFFICIENTS,
-        strategies=lambda w: expand(
-            f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
-            scenario=w.scenario,
-            strategy=KINDS,
-            algorithm=ALGORITHMS,
-        ),
-    output:
-        curves=f"{STRATEGY_DIR}/curves.csv",
-        figure=report(
-            f"{STRATEGY_DIR}/strategies.png",
-            caption="../report/strategy_curves.rst",
-            category="06 Strategies",
-            subcategory="{scenario}",
-        ),
-        convergence=report(
-            f"{STRATEGY_DIR}/convergence.png",
-            caption="../report/strategy_convergence.rst",
-            category="06 Strategies",
-            subcategory="{scenario}",
-        ),
-        power=report(
-            f"{STRATEGY_DIR}/power.png",
-            caption="../report/strategy_power.rst",
-            category="06 Strategies",
-            subcategory="{scenario}",
-        ),
-    log:
-        logfile("strategy/{scenario}/curves.log"),
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        j_grid_points=config["optimisation"]["j_grid_points"],
-        scenario=lambda w: scenario_requirement(w.scenario),
-        # collapsed onto the value of a factor constant in the data (common.smk)
-        bounds=STRATEGY_BOUNDS,
-        reference_cases=config["reference_cases"],
-    script:
-        "../scripts/strategy_curves.py"
-
-
-rule strategy_plant_check:
-    input:
-        code=package_code("strategy_plant.py"),
-        bench=BENCH_PARAMETERS,
-        coefficients=ACTIVE_COEFFICIENTS,
-        strategies=lambda w: expand(
-            f"{STRATEGY_DIR}/{{strategy}}_{{algorithm}}.json",
-            scenario=w.scenario,
-            strategy=KINDS,
-            algorithm=ALGORITHMS,
-        ),
-    output:
-        f"{STRATEGY_DIR}/plant_check.csv",
-    log:
-        logfile("strategy/{scenario}/plant_check.log"),
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        j_grid_points=config["optimisation"]["j_grid_points"],
-        scenario=lambda w: scenario_requirement(w.scenario),
-        # collapsed onto the value of a factor constant in the data (common.smk)
-        bounds=STRATEGY_BOUNDS,
-        reference_cases=config["reference_cases"],
-        # the model is compensated to this cell age, so the bench runs at it too
-        degradation_h=config["degradation"]["reference_time_h"],
-    script:
-        "../scripts/strategy_plant.py"
 
 
 rule strategy_summary:
