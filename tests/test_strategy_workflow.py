@@ -163,7 +163,7 @@ def test_strategy_stage_outputs(workdir):
             assert (folder / name).is_file(), name
     summary = pd.read_csv(workdir / "results/strategy/summary.csv")
     assert set(summary["scenario"]) == {"paper_baseline", "tight_band"}
-    assert (workdir / "results/logs/strategy/tight_band/regular_GA.log").is_file()
+    assert (workdir / "results/logs/strategy/tight_band/strategies.log").is_file()
 
 
 def test_editing_one_scenario_reruns_only_its_jobs(workdir):
@@ -182,9 +182,8 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
         [
             "all",
             "strategy_certify",
-            "strategy_curves",
-            "strategy_plant_check",
-            *["strategy_solve"] * 4,  # regular, adaptive, adaptive_nominal, adaptive_flows
+            # every kind's solve, the curves, the plant check and the mechanism: one job
+            "strategy_scenario",
             "strategy_summary",
         ]
     )
@@ -194,7 +193,7 @@ def test_editing_one_scenario_reruns_only_its_jobs(workdir):
     assert not any("paper_baseline" in w for _, w in jobs)
 
 
-def test_editing_the_adaptive_weights_reruns_no_regular_solve(workdir):
+def test_editing_the_adaptive_weights_reruns_every_scenario_job(workdir):
     cfg_path = workdir / "config/config.yaml"
     original = cfg_path.read_text()
     config = yaml.safe_load(original)
@@ -204,7 +203,7 @@ def test_editing_the_adaptive_weights_reruns_no_regular_solve(workdir):
         jobs = _planned_jobs(_snakemake(workdir, "-n"))
     finally:
         cfg_path.write_text(original)
-    solves = [w for r, w in jobs if r == "strategy_solve"]
-    assert len(solves) == 6  # the three adaptive kinds (GA) of both scenarios
-    assert all("kind=adaptive" in w for w in solves), solves
+    # one job solves every kind of a scenario, so the regular solves rerun too
+    solves = sorted(w for r, w in jobs if r == "strategy_scenario")
+    assert solves == ["scenario=paper_baseline", "scenario=tight_band"], solves
     assert "strategy_certify" in {r for r, _ in jobs}  # the reference uses w1 too

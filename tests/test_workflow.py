@@ -223,18 +223,14 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
         "all",
     }
     per_scenario = {
-        "strategy_solve",
+        "strategy_scenario",  # solves, curves, plant check and mechanism
         "strategy_certify",
-        "strategy_curves",
-        "strategy_plant_check",
         "strategy_overview",
         "strategy_front",
-        "deployment_schedule",
-        "deployment_dynamics",
+        "deployment_scenario",  # schedules and load cycles
         "deployment_lifetime",
         "deployment_select",
         "analysis_efficiency",
-        "analysis_mechanism",
         "scenario_summary",
         "render_scenario_report",
     }
@@ -249,9 +245,10 @@ def test_editing_one_load_profile_reruns_only_the_load_cycles_and_what_reads_the
     _, counts = _dry_run_after_edit(first, tmp_path, old, old.replace("seed: 7", "seed: 8"))
     text = (first / "config/config.yaml").read_text()
     scenarios = len(yaml.safe_load(text)["scenarios"])
-    # every scenario plays every profile; the solves, schedules and lifetimes stay
+    # every scenario plays every profile (in its deployment job, with the schedules);
+    # the solves and lifetimes stay
     assert counts == {
-        "deployment_dynamics": scenarios,
+        "deployment_scenario": scenarios,
         "deployment_select": scenarios,
         "scenario_summary": scenarios,
         "render_scenario_report": scenarios,
