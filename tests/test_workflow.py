@@ -225,12 +225,11 @@ def test_editing_one_scenario_reruns_only_its_jobs_and_the_aggregates(run_dirs, 
     per_scenario = {
         "strategy_scenario",  # solves, curves, plant check and mechanism
         "strategy_certify",
-        "strategy_overview",
         "strategy_front",
         "deployment_scenario",  # schedules and load cycles
         "deployment_lifetime",
         "deployment_select",
-        "analysis_efficiency",
+        "analysis_efficiency",  # and the overview figure
         "scenario_summary",
         "render_scenario_report",
     }

@@ -81,7 +81,6 @@ groups:
   strategy_certify: scenario
   analysis_efficiency: report
   scenario_summary: report
-  strategy_overview: report
   strategy_front: scenario
   deployment_scenario: report
   deployment_lifetime: report

@@ -2,12 +2,26 @@
 # Paths: common.smk; contents: docs/output_contract.md.
 
 
+# The efficiency of a scenario's curves and, where the plant check runs too, the scenario's
+# one-glance overview (band, strategies, bench check, efficiency) in the same job.
 rule analysis_efficiency:
     input:
+        **if_stage("plant", {"plant": PLANT_CHECK}),
         code=package_code("analysis_efficiency.py"),
         curves=CURVES,
         crossover=CROSSOVER_MODEL,
     output:
+        **if_stage(
+            "plant",
+            {
+                "overview": report(
+                    OVERVIEW_FIGURE,
+                    caption="../report/strategy_overview.rst",
+                    category="06 Strategies",
+                    subcategory="{scenario}",
+                )
+            },
+        ),
         table=EFFICIENCY_TABLE,
         summary=EFFICIENCY_SUMMARY,
         figure=report(
@@ -23,6 +37,7 @@ rule analysis_efficiency:
     params:
         scenario=lambda wildcards: wildcards.scenario,
         LHV_kJ_mol=config["efficiency"]["LHV_kJ_mol"],
+        requirement=lambda w: scenario_requirement(w.scenario),
     script:
         "../scripts/analysis_efficiency.py"
 
@@ -85,31 +100,6 @@ rule analysis_response:
 # Each analysis only where the data allow it (common.smk STAGE_PLAN): efficiency needs
 # the crossover model (co2_ppm), the mechanism stage a configured plant (the bench), the
 # response analysis the step experiments.
-
-
-# One glance at a scenario; it needs the efficiency of stage 8 and the plant check besides
-# the strategy stage, so it runs only where both do.
-rule strategy_overview:
-    input:
-        code=package_code("strategy_overview.py"),
-        curves=CURVES,
-        plant=PLANT_CHECK,
-        efficiency=EFFICIENCY_TABLE,
-    output:
-        report(
-            OVERVIEW_FIGURE,
-            caption="../report/strategy_overview.rst",
-            category="06 Strategies",
-            subcategory="{scenario}",
-        ),
-    log:
-        logfile("strategy/{scenario}/overview.log"),
-    conda:
-        "../envs/dmfcflow.yaml"
-    params:
-        scenario=lambda w: config["scenarios"][w.scenario],
-    script:
-        "../scripts/strategy_overview.py"
 
 
 STAGE_TARGETS["analysis"] = [

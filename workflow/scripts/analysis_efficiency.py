@@ -1,4 +1,6 @@
-"""Efficiency along every curve of one scenario (wraps dmfcflow.analysis.efficiency)."""
+"""Efficiency along every curve of one scenario (wraps dmfcflow.analysis.efficiency) and,
+where the plant check ran, the scenario's one-glance overview (band, strategies, bench
+check, efficiency)."""
 
 import logging
 
@@ -8,6 +10,8 @@ from dmfcflow.analysis import efficiency
 from dmfcflow.model.constants import LHV_METHANOL_LIQUID_KJ_MOL, LHV_SOURCE, voltage_equivalent_V
 from dmfcflow.model.crossover import CrossoverModel
 from dmfcflow.report.plotting import savefig
+from dmfcflow.strategy.figures import overview_figure
+from dmfcflow.strategy.problems import Scenario
 from dmfcflow.workflow_support import run, write_csv, write_json
 
 log = logging.getLogger("dmfcflow.analysis")
@@ -40,6 +44,12 @@ def main(snakemake):
     )
     figure = efficiency.plot_efficiency(table, summary, title=f"{prm.scenario}: efficiency")
     savefig(figure, snakemake.output.figure)
+    if "overview" in snakemake.output.keys():
+        scenario = Scenario.from_mapping(prm.scenario, prm.requirement)
+        # the tables as written (the figure plots what the CSVs hold)
+        curves, plant = pd.read_csv(curves_path), pd.read_csv(snakemake.input.plant)
+        written = pd.read_csv(snakemake.output.table)
+        savefig(overview_figure(curves, plant, written, scenario), snakemake.output.overview)
 
 
 run(snakemake, main)
