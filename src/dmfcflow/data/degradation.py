@@ -27,8 +27,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
-import statsmodels.api as sm
-import statsmodels.formula.api as smf
 
 from dmfcflow.errors import DmfcflowError
 from dmfcflow.model.quantities import OPERATING_POINT, label
@@ -192,6 +190,10 @@ def fit_degradation(
     ``slope_model``: ``"auto"`` (common slope unless the trend test rejects it at
     ``alpha``), ``"common"``, ``"linear_j"`` or ``"per_j"`` (see the module doc).
     """
+    # lazy: 1.7 s of import for the jobs that only read the compensated table
+    import statsmodels.api as sm
+    import statsmodels.formula.api as smf
+
     if slope_model not in SLOPE_MODELS:
         raise DegradationError(f"slope_model must be one of {SLOPE_MODELS}, got {slope_model!r}")
     _check_columns(readings, ("run_id", "j_A_cm2", "t_h", "V_V"), "degradation readings")
