@@ -18,6 +18,7 @@ from pathlib import Path
 PACKAGE = "dmfcflow"
 
 
+@cache
 def package_root() -> Path:
     """The folder of the installed ``dmfcflow`` package (editable or not)."""
     return Path(find_spec(PACKAGE).origin).parent
@@ -96,16 +97,20 @@ def _with_parents(name: str) -> list[str]:
 
 
 @cache
+def _direct(path: Path) -> frozenset[Path]:
+    """The package files ``path`` imports directly (with their packages' __init__)."""
+    files = (_module_file(m) for name in _imports(path) for m in _with_parents(name))
+    return frozenset(f for f in files if f is not None)
+
+
+@cache
 def _closure(path: Path) -> frozenset[Path]:
     seen: set[Path] = set()
     todo = [path]
     while todo:
-        for name in _imports(todo.pop()):
-            for module in _with_parents(name):
-                file = _module_file(module)
-                if file is not None and file not in seen:
-                    seen.add(file)
-                    todo.append(file)
+        for file in _direct(todo.pop()) - seen:
+            seen.add(file)
+            todo.append(file)
     return frozenset(seen)
 
 
