@@ -366,3 +366,19 @@ def scenario_requirement(name):
     spec = config["scenarios"][name]
     keys = ("V_set_V", "j_min_A_cm2", "j_max_A_cm2", "band_pct", "margin_pct")
     return {k: spec[k] for k in keys if k in spec}
+
+
+def load_cycle_outputs():
+    """Named outputs of every load profile's series, metrics, switches and figure."""
+    outputs = {}
+    for name in config["load_profiles"]:
+        outputs[f"series_{name}"] = f"{DYNAMICS_DIR}/{name}.csv"
+        outputs[f"metrics_{name}"] = f"{DYNAMICS_DIR}/{name}_metrics.csv"
+        outputs[f"switches_{name}"] = f"{DYNAMICS_DIR}/{name}_switches.csv"
+        outputs[f"figure_{name}"] = report(
+            f"{DYNAMICS_DIR}/{name}.png",
+            caption="../report/deployment_dynamics.rst",
+            category="11 Deployment",
+            subcategory="{scenario}",
+        )
+    return outputs

@@ -38,22 +38,6 @@ rule fit_uncertainty:
         "../scripts/fit_uncertainty.py"
 
 
-def load_cycle_outputs():
-    """Named outputs of every load profile's series, metrics, switches and figure."""
-    outputs = {}
-    for name in PROFILES:
-        outputs[f"series_{name}"] = f"{DYNAMICS_DIR}/{name}.csv"
-        outputs[f"metrics_{name}"] = f"{DYNAMICS_DIR}/{name}_metrics.csv"
-        outputs[f"switches_{name}"] = f"{DYNAMICS_DIR}/{name}_switches.csv"
-        outputs[f"figure_{name}"] = report(
-            f"{DYNAMICS_DIR}/{name}.png",
-            caption="../report/deployment_dynamics.rst",
-            category="11 Deployment",
-            subcategory="{scenario}",
-        )
-    return outputs
-
-
 # One job per scenario: the controller schedules of every strategy, then (where the data
 # allow load cycles) every load profile played with the compared schedules on the bench
 # dynamics (dmfcflow.strategy.deployment_job). Editing a load profile reruns this job
