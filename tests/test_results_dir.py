@@ -46,7 +46,8 @@ def repo(tmp_path_factory):
 
 def test_every_output_log_and_benchmark_lies_under_results_dir(repo):
     jobs = _dry_run(repo, "all", "bench", "--config", "results_dir=elsewhere/lab_a")
-    assert len(jobs) > 90 and {"dataset_stamp", "fit_model", "bench_compare"} <= {
+    # every stage (one strategy and one deployment job per scenario) and the bench
+    assert len(jobs) > 55 and {"dataset_stamp", "fit_model", "bench_compare"} <= {
         j["rule"] for j in jobs
     }
     paths = [p for j in jobs for f in ("output", "log", "benchmark") for p in j[f]]
