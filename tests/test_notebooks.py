@@ -121,8 +121,13 @@ def test_notebook_reads_exactly_its_rules_inputs(notebook, rules):
     inputs = dict(rule.input.items())
     # resolved from the workflow's own folder (so it also runs as a module)
     assert inputs.pop("notebook") == str(rules["_repo"] / "workflow/notebooks" / notebook)
-    # the package files the notebook imports are the job's code, not parameters
-    inputs.pop("code", None)
+    # the package files the job runs are its code, not parameters: the render script's
+    # and the notebook's own imports (report_code, common.smk)
+    from dmfcflow.sources import package_sources
+
+    code = {str(p) for p in inputs.pop("code")}
+    assert any(f.endswith("dmfcflow/report/render.py") for f in code)
+    assert set(package_sources(ROOT / "workflow/notebooks" / notebook)) <= code
     # the HTML template of nbconvert (read by nbconvert, not by the notebook)
     assert inputs.pop("template") == str(rules["_repo"] / "workflow/notebooks/report.html.j2")
     params = notebook_parameters(ROOT / "workflow/notebooks" / notebook)

@@ -58,9 +58,15 @@ def test_every_script_rule_declares_its_package_code():
     for path in sorted(rules_dir.glob("*.smk")):
         for block in re.split(r"(?m)^(?=rule \w+:)", path.read_text())[1:]:
             script = re.search(r'script:\n\s+"\.\./scripts/(\w+\.py)"', block)
-            if script:
-                name = block.split(":", 1)[0]
-                assert f'code=package_code("{script.group(1)}")' in block, (path.name, name)
+            if not script:
+                continue
+            name = block.split(":", 1)[0]
+            if script.group(1) == "render_report.py":
+                # a report job runs its script and its notebook (report_code, common.smk)
+                notebook = re.search(r'code=report_code\("(notebooks/\w+\.ipynb)"\)', block)
+                assert notebook and notebook.group(1) in block, (path.name, name)
+                continue
+            assert f'code=package_code("{script.group(1)}")' in block, (path.name, name)
 
 
 def test_a_notebook_depends_on_the_imports_of_its_code_cells(tmp_path):
