@@ -10,7 +10,7 @@ root::
     python benchmarks/bench_strategy.py --results results --processes 1 --certify
 
 The default mode solves every scenario on the nominal model (the machine reference of
-``bench_workflow.py``). ``--results DIR`` solves as the workflow's ``strategy_solve``
+``bench_workflow.py``). ``--results DIR`` solves as the workflow's ``strategy_scenario``
 jobs do, from a finished run's DIR: the robust kinds on the prediction band
 (``fit/ensemble.csv``, ``fit/mismatch.json``), ``objective: efficiency`` scenarios with
 the crossover model (``fit/crossover.json``), the decision bounds collapsed onto factors
@@ -95,7 +95,7 @@ def _record(kind, name, algorithm, seconds, res) -> dict:
 
 
 class WorkflowJobs:
-    """The workflow's strategy jobs (workflow/scripts/strategy_solve.py and
+    """The workflow's strategy jobs (src/dmfcflow/strategy/scenario_job.py and
     strategy_certify.py) on plain data: the config and a finished run's results."""
 
     def __init__(self, config: dict, results: str):
@@ -105,9 +105,8 @@ class WorkflowJobs:
         self.results = Path(results)
         fit = config["fit"]
         constant = availability.constant_factors(config["raw_dir"], fit["train_purposes"])
-        self.bounds = DecisionBounds.from_mapping(
-            availability.collapse_bounds(config["bounds"], constant)
-        )
+        self.bounds_config = availability.collapse_bounds(config["bounds"], constant)
+        self.bounds = DecisionBounds.from_mapping(self.bounds_config)
 
     def setup(self, name: str):
         """Scenario, nominal model, uncertainty (None for a manual margin), objective
@@ -140,47 +139,34 @@ class WorkflowJobs:
         return scenario, nominal, unc, settings, coefficients_digest(p)
 
     def solve(self, args) -> tuple[dict, dict]:
-        """One strategy_solve job ``(scenario, kind, algorithm)``: (timing record, JSON)."""
-        from dmfcflow.strategy.efficient import efficiency_setup
-        from dmfcflow.strategy.kinds import kind_spec
-        from dmfcflow.strategy.robust import finish, robust_voltage_fn
+        """One solve of a strategy_scenario job ``(scenario, kind, algorithm)``: (timing,
+        JSON), through the job's own :func:`dmfcflow.strategy.scenario_job.solve_one`."""
+        from dmfcflow.strategy.scenario_job import SolveSettings, solve_one
 
         name, kind, algorithm = args
         opt = self.config["optimisation"]
         t0 = time.perf_counter()
-        scenario, nominal, unc, settings, digest = self.setup(name)
-        robust = unc is not None and kind_spec(kind).robust
-        fn = robust_voltage_fn(nominal, unc, scenario.V_set_V) if robust else nominal
-        objective = {}
-        if settings:
-            objective = efficiency_setup(
-                kind,
-                scenario,
-                nominal,
-                self.bounds,
-                self.results / "fit/crossover.json",
-                settings,
-                opt["j_grid_points"],
-                band_voltage_fn=fn,
-            )
-        weights = {k: opt[k] for k in ("w1", "w2")} if kind != "regular" else {}
-        adjustable = None
-        if kind != "regular":
-            actuators = self.config["actuators"].items()
-            adjustable = [k for k, a in actuators if a["adjustable"]]
-        strategy = solve_strategy(
-            kind,
-            scenario,
-            fn,
-            self.bounds,
-            algorithm,
-            **{k: opt[k] for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts")},
-            **weights,
-            adjustable=adjustable,
-            **objective,
-            coefficients_sha256=digest,
+        scenario, nominal, unc, objective, digest = self.setup(name)
+        settings = SolveSettings(
+            scenario=self.config["scenarios"][name],
+            bounds=self.bounds_config,
+            optimisation={
+                k: opt[k] for k in ("seed", "pop_size", "n_gen", "j_grid_points", "restarts")
+            },
+            weights={k: opt[k] for k in ("w1", "w2")},
+            adjustable=[k for k, a in self.config["actuators"].items() if a["adjustable"]],
+            objective=objective,
         )
-        strategy = finish(strategy, kind, nominal, unc, robust)
+        strategy = solve_one(
+            kind,
+            algorithm,
+            name,
+            settings,
+            nominal,
+            unc,
+            self.results / "fit/crossover.json",
+            digest,
+        )
         record = _record(kind, name, algorithm, time.perf_counter() - t0, strategy)
         return record, strategy.to_json()
 
