@@ -10,13 +10,21 @@ from dmfcflow.bench.calibration import (
     PAPER_TARGETS,
     TABLE2_TARGETS,
     TARGET_WEIGHTS,
+    V2_CITATION,
     evaluate,
     residuals,
 )
 from dmfcflow.bench.calibration_report import done_when, evaluation_summary, parameter_rows
+from dmfcflow.bench.campaign import GENERATOR_VERSION
 from dmfcflow.bench.comparison import comparison_table, paper_comparison_figure
 from dmfcflow.bench.identifiability import bound_check
-from dmfcflow.bench.parameters import bench_parameter_file, physical_fields
+from dmfcflow.bench.parameters import (
+    SOURCE_RANGES,
+    bench_parameter_file,
+    physical_fields,
+    range_note,
+)
+from dmfcflow.paper import adaptive_sections, regular_end_voltages, unoptimised_voltages
 
 P = load_bench_parameters()
 V1 = load_bench_parameters("bench_v1")
@@ -99,6 +107,34 @@ def test_every_parameter_has_an_origin_in_yaml_and_report():
     report = {r["name"]: r["origin"] for r in parameter_rows(P, FREE)}
     assert report == origins
     assert {r["name"]: r["origin"] for r in STORED["parameters"]} == origins
+
+
+def test_shipped_v2_sets_cite_v2_and_label_targets_as_the_paper_facts_file():
+    """Citation and ``where`` labels of the stored targets cannot go stale against the
+    calibration code and src/dmfcflow/paper/yang2019.yaml."""
+    assert P.citation == V2_CITATION
+    assert "bench v2" in P.citation and "v1" not in P.citation
+    assert f"generator {GENERATOR_VERSION}" in P.citation and "docs/bench.md" in P.citation
+    points = [r["where"] for r in unoptimised_voltages() + regular_end_voltages()]
+    sections = [s["where"] for s in adaptive_sections() for _ in ("start", "end")]
+    assert len(points) == 6 and len(sections) == 10
+    for name in (None, "bench_v2_points_first"):
+        p = load_bench_parameters(name)
+        assert "bench v2" in p.citation, name
+        stored = p.provenance["calibration"]
+        assert [r["where"] for r in stored["points"]] == points, name
+        assert [r["where"] for r in stored["sections"]] == sections, name
+
+
+def test_calibrated_value_outside_its_source_range_is_said_so():
+    """alpha_anode: calibration bound 0.2, source range 0.25..1 (Garcia et al. 2004)."""
+    assert FREE_PARAMETERS["alpha_anode"][0] < SOURCE_RANGES["alpha_anode"][0]
+    entry = yaml.safe_load(bench_parameter_file().read_text())["parameters"]["alpha_anode"]
+    assert P.alpha_anode < SOURCE_RANGES["alpha_anode"][0]
+    assert f"calibrated {P.alpha_anode:.3f}, just below the 0.25..1 range" in entry["description"]
+    assert "docs/bench.md" in entry["description"]
+    assert range_note("alpha_anode", 0.5) == "" and range_note("alpha_cathode", 0.1) == ""
+    assert "above" in range_note("alpha_anode", 1.2)
 
 
 def test_identifiability_in_the_stored_report():

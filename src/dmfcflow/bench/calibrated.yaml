@@ -1,8 +1,9 @@
 # Virtual DMFC bench parameter set (dmfcflow.bench). Units in every name.
 name: bench_v2
-citation: 'dmfcflow virtual DMFC bench v1 (generator 1.0.0): literature values and a calibration to the
-  open-circuit and resistance sub-models and the Table 2 voltages of Yang et al. only; kept for comparison
-  with the default bench_v2'
+citation: 'dmfcflow virtual DMFC bench v2 (generator 2.0.0): literature values and a calibration (dmfcflow.bench.calibration)
+  to every voltage Yang et al. state (Table 2, the regular optimum''s deviation ends, the ends of the
+  adaptive sections of Secs. 3.2 and 3.4), their open-circuit and resistance sub-models and the effect
+  directions of Fig. 2; the default set; residuals and trade-off: docs/bench.md'
 parameters:
   active_area_cm2:
     value: 9.483
@@ -148,7 +149,8 @@ parameters:
   alpha_anode:
     value: 0.24905521176568984
     unit: '1'
-    description: anode transfer coefficient
+    description: anode transfer coefficient; calibrated 0.249, just below the 0.25..1 range of its source,
+      which no cited source extends; see docs/bench.md
     origin: calibrated
     citation: calibrated (dmfcflow.bench.calibration, see provenance)
     source: 0.25..1 (B. L. Garcia, V. A. Sethuraman, J. W. Weidner, R. E. White, R. Dougal, J. Fuel Cell
@@ -390,7 +392,7 @@ provenance:
       V_bench_V: 0.18634462533220247
       residual_V: -0.022855374667797523
     - label: regular
-      where: Sec. 3.2, regular GA optimum, deviation +40.93 % at j_min
+      where: Sec. 3.2, regular optimum (+40.93 %)
       operating_point:
       - 322.8
       - 0.6
@@ -401,7 +403,7 @@ provenance:
       V_bench_V: 0.4047719167813557
       residual_V: -0.018018083218644287
     - label: regular
-      where: Sec. 3.2, regular GA optimum, deviation -41.8 % at j_max
+      where: Sec. 3.2, regular optimum (-41.8 %)
       operating_point:
       - 322.8
       - 0.6
@@ -413,7 +415,7 @@ provenance:
       residual_V: 0.016925875086070685
     sections:
     - label: ga_left_start
-      where: Sec. 3.2, adaptive GA left curve, switch 'at around 0.04', deviation < 20 %
+      where: Sec. 3.2, adaptive GA left curve
       operating_point:
       - 325.3
       - 1.2
@@ -425,7 +427,7 @@ provenance:
       V_bench_V: 0.37628593543062094
       outside_V: 0.016285935430620957
     - label: ga_left_end
-      where: Sec. 3.2, adaptive GA left curve, switch 'at around 0.04', deviation < 20 %
+      where: Sec. 3.2, adaptive GA left curve
       operating_point:
       - 325.3
       - 1.2
@@ -437,7 +439,7 @@ provenance:
       V_bench_V: 0.2699971082630567
       outside_V: 0.0
     - label: ga_right_start
-      where: Sec. 3.2, adaptive GA right curve, deviation < 20 %
+      where: Sec. 3.2, adaptive GA right curve
       operating_point:
       - 342.3
       - 0.3
@@ -449,7 +451,7 @@ provenance:
       V_bench_V: 0.3446916922094752
       outside_V: 0.0
     - label: ga_right_end
-      where: Sec. 3.2, adaptive GA right curve, deviation < 20 %
+      where: Sec. 3.2, adaptive GA right curve
       operating_point:
       - 342.3
       - 0.3
@@ -461,7 +463,7 @@ provenance:
       V_bench_V: 0.24735150655356963
       outside_V: 0.0
     - label: tight_left_start
-      where: Sec. 3.4, first plot, [0.02, 0.035], about +-15 %
+      where: Sec. 3.4, +-15 % left section
       operating_point:
       - 314.7
       - 1.1
@@ -473,7 +475,7 @@ provenance:
       V_bench_V: 0.35672923621200736
       outside_V: 0.011729236212007388
     - label: tight_left_end
-      where: Sec. 3.4, first plot, [0.02, 0.035], about +-15 %
+      where: Sec. 3.4, +-15 % left section
       operating_point:
       - 314.7
       - 1.1
@@ -485,7 +487,7 @@ provenance:
       V_bench_V: 0.266786129116522
       outside_V: 0.0
     - label: tight_middle_start
-      where: Sec. 3.4, first plot, [0.035, 0.052], about +-15 %
+      where: Sec. 3.4, +-15 % middle section
       operating_point:
       - 339.9
       - 0.3
@@ -497,7 +499,7 @@ provenance:
       V_bench_V: 0.3627320346305084
       outside_V: 0.01773203463050843
     - label: tight_middle_end
-      where: Sec. 3.4, first plot, [0.035, 0.052], about +-15 %
+      where: Sec. 3.4, +-15 % middle section
       operating_point:
       - 339.9
       - 0.3
@@ -509,7 +511,7 @@ provenance:
       V_bench_V: 0.27355158095818727
       outside_V: 0.0
     - label: tight_right_start
-      where: Sec. 3.4, first plot, [0.05, 0.06], about +-15 %
+      where: Sec. 3.4, +-15 % right section
       operating_point:
       - 342.8
       - 0.3
@@ -521,7 +523,7 @@ provenance:
       V_bench_V: 0.2961930331601284
       outside_V: 0.0
     - label: tight_right_end
-      where: Sec. 3.4, first plot, [0.05, 0.06], about +-15 %
+      where: Sec. 3.4, +-15 % right section
       operating_point:
       - 342.8
       - 0.3

@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from dmfcflow import __version__
+from dmfcflow.bench.campaign import GENERATOR_VERSION
 from dmfcflow.bench.campaign_tables import DESIGN_RUNS, REFERENCE_RUNS
 from dmfcflow.bench.cell import area_specific_resistance
 from dmfcflow.bench.channel import V_REVERSAL_V, BenchConvergenceError, solve
@@ -169,6 +170,15 @@ V2_START: dict[str, float] = {
     "water_permeation_mol_s_cm2": 8.7e-7,
     "blocking_coefficient_cm2_s_mol": 8.6e6,
 }
+
+#: Citation of the calibrated default set (the v1 start's citation is replaced).
+V2_CITATION = (
+    f"dmfcflow virtual DMFC bench v2 (generator {GENERATOR_VERSION}): literature values "
+    "and a calibration (dmfcflow.bench.calibration) to every voltage Yang et al. state "
+    "(Table 2, the regular optimum's deviation ends, the ends of the adaptive sections of "
+    "Secs. 3.2 and 3.4), their open-circuit and resistance sub-models and the effect "
+    "directions of Fig. 2; the default set; residuals and trade-off: docs/bench.md"
+)
 
 
 def design_points() -> np.ndarray:
@@ -410,6 +420,7 @@ def calibrate(
     asr_res = area_specific_resistance(T, p) - paper_asr(T, published_parameters())
     p = p.replace(
         name="bench_v2",
+        citation=V2_CITATION,
         provenance={
             "calibrated_by": "dmfcflow.bench.calibration.calibrate",
             "dmfcflow_version": __version__,

@@ -403,6 +403,29 @@ FIXED_ORIGIN: dict[str, str] = {
 }
 
 
+#: Literature range (lower, upper) stated in the source of a calibrated parameter whose
+#: calibration bound (``calibration.FREE_PARAMETERS``) reaches beyond it: a calibrated
+#: value outside the range is said so in its description (docs/bench.md).
+SOURCE_RANGES: dict[str, tuple[float, float]] = {
+    "alpha_anode": (0.25, 1.0),  # Garcia et al. 2004; calibration bound 0.2
+}
+
+
+def range_note(name: str, value: float) -> str:
+    """A note when the calibrated ``value`` of ``name`` lies outside the range its source
+    states (:data:`SOURCE_RANGES`), else ""."""
+    if name not in SOURCE_RANGES:
+        return ""
+    lo, hi = SOURCE_RANGES[name]
+    if lo <= value <= hi:
+        return ""
+    side = "below" if value < lo else "above"
+    return (
+        f"calibrated {value:.3f}, just {side} the {lo:g}..{hi:g} range of its source, "
+        "which no cited source extends; see docs/bench.md"
+    )
+
+
 def parameter_origin(name: str, calibrated: tuple[str, ...] | list[str] = ()) -> str:
     """``calibrated``, ``paper``, ``literature`` or ``model choice``."""
     if name in calibrated:
@@ -424,10 +447,11 @@ def parameters_document(p: BenchParameters, calibration: dict | None = None) -> 
         unit, description, source = PARAMETER_INFO[f]
         value = getattr(p, f)
         origin = parameter_origin(f, free)
+        note = range_note(f, value) if origin == "calibrated" else ""
         doc["parameters"][f] = {
             "value": int(value) if f == "n_segments" else float(value),
             "unit": unit,
-            "description": description,
+            "description": f"{description}; {note}" if note else description,
             "origin": origin,
             "citation": CALIBRATED if origin == "calibrated" else source,
             "source": source,
