@@ -9,13 +9,13 @@
 # reruns only its job; editing the eq. 2 weights reruns every scenario's job.
 rule strategy_scenario:
     input:
+        # the ensemble and mismatch of the robust band (none for a manual margin_pct)
         unpack(uncertainty_inputs),
+        # the virtual bench of the plant check and the mechanism, where a plant runs
         **if_stage("plant", {"bench": BENCH_PARAMETERS}),
         code=package_code("strategy_scenario.py"),
-        # the ensemble and mismatch of the robust band (none for a manual margin_pct)
         coefficients=ACTIVE_COEFFICIENTS,
         crossover=lambda w: objective_inputs(w),
-        # the virtual bench of the plant check and the mechanism, where a plant runs
     output:
         **if_stage(
             "plant",
