@@ -255,8 +255,26 @@ def workflow_record(config: dict, results: str, processes: int, do_certify: bool
             certification[name] = {"seconds": seconds, "all_targets_met": result["all_targets_met"]}
         record["certify"] = certification
         record["certify_total_s"] = sum(c["seconds"] for c in certification.values())
+    record["identical_to_results"] = _identical_to_results(results, jobs, [d for _, d in out])
     record["results"] = [r for r, _ in out]
     return record
+
+
+def _identical_to_results(results: str, jobs, documents) -> str:
+    """How many solved documents, written as the workflow writes them (write_json), are
+    byte-identical to the finished run's ``strategy/{scenario}/{kind}_{algorithm}.json``."""
+    import tempfile
+
+    from dmfcflow.workflow_support import write_json
+
+    same = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for (name, kind, algorithm), document in zip(jobs, documents, strict=True):
+            path = Path(tmp) / "strategy.json"
+            write_json(document, path)
+            shipped = Path(results) / "strategy" / name / f"{kind}_{algorithm}.json"
+            same += shipped.is_file() and path.read_bytes() == shipped.read_bytes()
+    return f"{same} of {len(jobs)}"
 
 
 def main():
