@@ -1,11 +1,7 @@
 # dmfcflow: operating strategies that hold an active DMFC's voltage in a band.
 # Thin entry point: configuration, validation, includes and the default target.
-from pathlib import Path
+from snakemake.utils import min_version, validate
 
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import min_version
-
-from dmfcflow.schema import ConfigSchemaError, validate_config
 from dmfcflow.strategy.types import KINDS
 
 min_version("8.20")
@@ -14,16 +10,7 @@ min_version("8.20")
 configfile: "config/config.yaml"
 
 
-# the schema's types and defaults (snakemake.utils.validate, with libyaml: dmfcflow.schema)
-if not workflow.modifier.skip_validation:
-    try:
-        validate_config(
-            config,
-            Path(workflow.current_basedir.get_path_or_uri(secret_free=True))
-            / "workflow/schemas/config.schema.yaml",
-        )
-    except ConfigSchemaError as err:
-        raise WorkflowError(str(err)) from None
+validate(config, schema="workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"

@@ -43,7 +43,6 @@ from dmfcflow.strategy import (  # noqa: E402
     KINDS,
     DecisionBounds,
     Scenario,
-    certify,
     model_voltage_fn,
     reference_adaptive,
     reference_regular,
@@ -172,53 +171,34 @@ class WorkflowJobs:
 
     def certify(self, name: str, documents: dict) -> tuple[float, dict]:
         """The strategy_certify job of scenario ``name`` on its solved ``documents``
-        (``{(kind, algorithm): JSON}``): (seconds, certification document)."""
+        (``{(kind, algorithm): JSON}``): (seconds, certification document), through the
+        job's own :func:`dmfcflow.strategy.scenario_job.certify_scenario`."""
         from dmfcflow.strategy import Strategy
-        from dmfcflow.strategy.efficient import certify_efficiency_documents, efficiency_setup
-        from dmfcflow.strategy.robust import robust_voltage_fn
+        from dmfcflow.strategy.scenario_job import certify_scenario
 
         opt = self.config["optimisation"]
         t0 = time.perf_counter()
         scenario, nominal, unc, settings, digest = self.setup(name)
-        fn = robust_voltage_fn(nominal, unc, scenario.V_set_V) if unc is not None else nominal
         found = {
             kind: {a: Strategy.from_json(d) for (k, a), d in documents.items() if k == kind}
             for kind in ("regular", "adaptive")
         }
-        grid = dict(
+        result = certify_scenario(
+            scenario,
+            self.bounds,
+            nominal,
+            unc,
+            found["regular"],
+            found["adaptive"],
             j_grid_points=opt["j_grid_points"],
-            grid_points=opt["reference_grid_points"],
+            reference_grid_points=opt["reference_grid_points"],
+            tolerance_rel=opt["tolerance_rel"],
+            w1=opt["w1"],
+            w2=opt["w2"],
+            objective=settings,
+            crossover_path=self.results / "fit/crossover.json",
             coefficients_sha256=digest,
         )
-        if settings:
-            setup = efficiency_setup(
-                "regular",
-                scenario,
-                nominal,
-                self.bounds,
-                self.results / "fit/crossover.json",
-                settings,
-                opt["j_grid_points"],
-            )["efficiency"]
-            result = certify_efficiency_documents(
-                scenario,
-                fn,
-                self.bounds,
-                setup,
-                found["regular"],
-                found["adaptive"],
-                grid,
-                settings,
-                opt["tolerance_rel"],
-            )
-        else:
-            ref_regular = reference_regular(scenario, fn, self.bounds, **grid)
-            ref_adaptive = reference_adaptive(
-                scenario, fn, self.bounds, **grid, w1=opt["w1"], w2=opt["w2"]
-            )
-            result = certify(
-                found["regular"], found["adaptive"], ref_regular, ref_adaptive, opt["tolerance_rel"]
-            )
         return time.perf_counter() - t0, result
 
 

@@ -680,8 +680,13 @@ def test_batched_band_equals_one_point_at_a_time_and_the_plain_formula():
     assert np.array_equal(np.isnan(edge), np.isnan(lo))
 
 
-def test_quantile_pair_is_numpys_quantile():
-    from dmfcflow.strategy.robust import quantile_pair
+def test_sorted_quantile_is_numpys_quantile():
+    """The band's quantile of the sorted members (NaN slices NaN, as the band masks them)."""
+    from dmfcflow.strategy.robust import _sorted_quantile
+
+    def quantile_pair(a, q_lo, q_hi):
+        a = np.sort(a, axis=0)
+        return tuple(np.where(np.isnan(a[-1]), a[-1], _sorted_quantile(a, q)) for q in (q_lo, q_hi))
 
     rng = np.random.default_rng(5)
     for n in (1, 2, 5, 16, 17):

@@ -71,6 +71,7 @@ def nelder_mead_steps(x0, lb, ub, *, xatol: float, fatol: float, maxiter: int):
     fsim = np.full((N + 1,), np.inf, dtype=float)
     fsim[:] = yield sim.copy()
     nfev = N + 1
+    # scipy sorts twice here (argsort is not stable, so ties may move): so do we
     sim, fsim = _sorted(sim, fsim)
     sim, fsim = _sorted(sim, fsim)
     iterations = 1

@@ -77,17 +77,6 @@ def _sorted_quantile(a: np.ndarray, q: float) -> np.ndarray:
     return hi - diff * (1.0 - g) if g >= 0.5 else lo + diff * g
 
 
-def quantile_pair(a, q_lo: float, q_hi: float) -> tuple[np.ndarray, np.ndarray]:
-    """``np.quantile(a, [q_lo, q_hi], axis=0)`` (linear, Hyndman-Fan 7) from one sort.
-
-    The same interpolation as numpy's, so the numbers are identical, without numpy's
-    per-call set-up. Slices holding NaN are NaN (numpy: the NaN sorted last).
-    """
-    a = np.sort(np.asarray(a, dtype=float), axis=0)
-    nan = np.isnan(a[-1])
-    return tuple(np.where(nan, a[-1], _sorted_quantile(a, q)) for q in (q_lo, q_hi))
-
-
 @dataclass(frozen=True)
 class Uncertainty:
     """The ensemble (around ``fitted``), the mismatch ``mismatch_V`` (V) and the level q."""

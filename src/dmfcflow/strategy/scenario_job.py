@@ -113,6 +113,17 @@ def solve_scenario(
         write_json(strategy.to_json(), path)
 
 
+def _solved(name: str, scenario: Mapping, bounds: Mapping, coefficients_path, strategy_paths):
+    """The scenario, the nominal model and the strategies read back from their JSONs, as
+    a separate job reading them would have them (the curves and the plant check)."""
+    from dmfcflow.strategy import Strategy, model_voltage_fn
+    from dmfcflow.strategy.io import load_coefficients, scenario_and_bounds
+
+    sc, _ = scenario_and_bounds(name, scenario, bounds)
+    voltage_fn = model_voltage_fn(load_coefficients(coefficients_path))
+    return sc, voltage_fn, [Strategy.from_json(f) for f in strategy_paths]
+
+
 def write_curves(
     name: str,
     scenario: Mapping,
@@ -127,15 +138,12 @@ def write_curves(
     ``figure``, ``convergence``, ``power``) of the strategies against the paper's
     unoptimised cases (Table 2)."""
     from dmfcflow.report.plotting import savefig
-    from dmfcflow.strategy import Strategy, model_voltage_fn
     from dmfcflow.strategy.curves import strategy_curves
     from dmfcflow.strategy.figures import convergence_figure, power_figure, strategies_figure
-    from dmfcflow.strategy.io import check_cases, load_coefficients, scenario_and_bounds
+    from dmfcflow.strategy.io import check_cases
     from dmfcflow.workflow_support import write_csv
 
-    sc, _ = scenario_and_bounds(name, scenario, bounds)
-    voltage_fn = model_voltage_fn(load_coefficients(coefficients_path))
-    strategies = [Strategy.from_json(f) for f in strategy_paths]
+    sc, voltage_fn, strategies = _solved(name, scenario, bounds, coefficients_path, strategy_paths)
     cases = check_cases(reference_cases)
     curves = strategy_curves(strategies, cases, sc, voltage_fn, j_grid_points)
     write_csv(curves, outputs["curves"])
@@ -159,14 +167,11 @@ def write_plant_check(
     """plant_check.csv: every strategy's operating points on the virtual bench, run at
     the cell age ``degradation_h`` (h) the model is compensated to."""
     from dmfcflow.bench import load_bench_parameters
-    from dmfcflow.strategy import Strategy, model_voltage_fn
-    from dmfcflow.strategy.io import check_cases, load_coefficients, scenario_and_bounds
+    from dmfcflow.strategy.io import check_cases
     from dmfcflow.strategy.plant import bench_plant, plant_check
     from dmfcflow.workflow_support import write_csv
 
-    sc, _ = scenario_and_bounds(name, scenario, bounds)
-    voltage_fn = model_voltage_fn(load_coefficients(coefficients_path))
-    strategies = [Strategy.from_json(f) for f in strategy_paths]
+    sc, voltage_fn, strategies = _solved(name, scenario, bounds, coefficients_path, strategy_paths)
     plant = bench_plant(degradation_h=degradation_h, params=load_bench_parameters(bench_path))
     check = plant_check(
         strategies, check_cases(reference_cases), sc, voltage_fn, plant, j_grid_points
@@ -218,3 +223,49 @@ def write_mechanism(
     write_csv(profiles, outputs["profiles"])
     savefig(mechanism.plot_mechanism(table, title=name), outputs["figure"])
     savefig(mechanism.plot_profiles(profiles, title=name), outputs["profiles_figure"])
+
+
+def certify_scenario(
+    scenario,
+    bounds,
+    nominal,
+    unc,
+    regular: Mapping,
+    adaptive: Mapping,
+    *,
+    j_grid_points: int,
+    reference_grid_points: int,
+    tolerance_rel: float,
+    w1: float,
+    w2: float,
+    objective: Mapping,
+    crossover_path=None,
+    coefficients_sha256: str | None = None,
+) -> dict:
+    """The certification document of one scenario (rule ``strategy_certify``): the GA/PSO
+    ``regular`` and ``adaptive`` strategies (algorithm -> Strategy) against the grid
+    reference, on the voltage function they were solved on (the robust band where ``unc``
+    is given). With an efficiency ``objective`` the references are the grid-exact
+    efficiency optima and the gaps are in mean efficiency."""
+    from dmfcflow.strategy.efficient import certify_efficiency_documents, efficiency_setup
+    from dmfcflow.strategy.reference import certify, reference_adaptive, reference_regular
+    from dmfcflow.strategy.robust import robust_voltage_fn
+
+    voltage_fn = nominal
+    if unc is not None:  # the regular and adaptive kinds are robust: the same band
+        voltage_fn = robust_voltage_fn(nominal, unc, scenario.V_set_V)
+    grid = dict(
+        j_grid_points=j_grid_points,
+        grid_points=reference_grid_points,
+        coefficients_sha256=coefficients_sha256,
+    )
+    if objective:
+        setup = efficiency_setup(
+            "regular", scenario, nominal, bounds, crossover_path, objective, j_grid_points
+        )["efficiency"]
+        return certify_efficiency_documents(
+            scenario, voltage_fn, bounds, setup, regular, adaptive, grid, objective, tolerance_rel
+        )
+    ref_regular = reference_regular(scenario, voltage_fn, bounds, **grid)
+    ref_adaptive = reference_adaptive(scenario, voltage_fn, bounds, **grid, w1=w1, w2=w2)
+    return certify(regular, adaptive, ref_regular, ref_adaptive, tolerance_rel)
