@@ -80,3 +80,15 @@ def test_curves_read_back_every_document(job):
     solved = {k for k, path in outputs.items() if json.loads(open(path).read())["sections"]}
     assert solved and set(zip(curves["strategy"], curves["algorithm"])) >= solved
     assert all((d / f"{k}.png").stat().st_size > 0 for k in ("figure", "convergence", "power"))
+
+
+def test_worker_processes_write_the_same_documents(job, tmp_path):
+    """``processes=2`` (forked workers, rule threads: 2) writes byte-identical JSONs."""
+    d, outputs = job
+    settings = SolveSettings(
+        SCENARIO, BOUNDS, OPTIMISATION, WEIGHTS, ["T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm"]
+    )
+    forked = {pair: str(tmp_path / f"{pair[0]}_{pair[1]}.json") for pair in outputs}
+    solve_scenario("toy", settings, d / "coefficients.csv", forked, processes=2)
+    for pair, path in outputs.items():
+        assert open(path, "rb").read() == open(forked[pair], "rb").read(), pair

@@ -61,6 +61,9 @@ rule strategy_scenario:
         logfile("strategy/{scenario}/strategies.log"),
     conda:
         "../envs/dmfcflow.yaml"
+    # the solves run on this many worker processes (fewer with fewer --cores); the
+    # results do not depend on it (dmfcflow.parallel)
+    threads: 2
     params:
         kinds=KINDS,
         algorithms=ALGORITHMS,

@@ -190,9 +190,11 @@ def fit_degradation(
     ``slope_model``: ``"auto"`` (common slope unless the trend test rejects it at
     ``alpha``), ``"common"``, ``"linear_j"`` or ``"per_j"`` (see the module doc).
     """
-    # lazy: 1.7 s of import for the jobs that only read the compensated table
-    import statsmodels.api as sm
+    # lazy: the jobs that only read the compensated table do not import statsmodels; and
+    # its modules rather than statsmodels.api, which imports all of statsmodels
     import statsmodels.formula.api as smf
+    from statsmodels.regression.linear_model import OLS
+    from statsmodels.tools.tools import add_constant
 
     if slope_model not in SLOPE_MODELS:
         raise DegradationError(f"slope_model must be one of {SLOPE_MODELS}, got {slope_model!r}")
@@ -207,8 +209,8 @@ def fit_degradation(
                 "(or no spread in time); left out of the regression"
             )
             continue
-        X = sm.add_constant(group["t_h"].to_numpy(float), has_constant="add")
-        res = sm.OLS(group["V_V"].to_numpy(float), X).fit()
+        X = add_constant(group["t_h"].to_numpy(float), has_constant="add")
+        res = OLS(group["V_V"].to_numpy(float), X).fit()
         rows.append(
             {
                 "j_A_cm2": float(jj),

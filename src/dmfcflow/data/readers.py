@@ -40,8 +40,13 @@ class ReadError(DmfcflowError):
         return (type(self), (self.path, self.message, self.line, self.column))
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that raises :class:`DuplicateKeyError` on a repeated key."""
+#: libyaml's parser where PyYAML was built with it (several times faster on the config
+#: and the bench parameter sets), else the pure-Python one; the same documents either way.
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _UniqueKeyLoader(_SafeLoader):
+    """The safe YAML loader, raising :class:`DuplicateKeyError` on a repeated key."""
 
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
@@ -68,8 +73,9 @@ class _UniqueKeyLoader(yaml.SafeLoader):
 
 def parse_yaml(text: str, source: str = "<string>"):
     """The YAML document in ``text`` (marks name ``source``); duplicate keys raise."""
-    loader = _UniqueKeyLoader(text)
-    loader.name = str(source)
+    stream = io.StringIO(text)
+    stream.name = str(source)  # the marks of both parsers name it
+    loader = _UniqueKeyLoader(stream)
     try:
         return loader.get_single_data()
     finally:

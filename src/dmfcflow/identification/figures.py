@@ -114,7 +114,9 @@ def plot_runs(points: pd.DataFrame, params: ModelParameters, voltage_column="V_c
         sub.suptitle(
             f"{PURPOSES.get(purpose, purpose)}: {len(group)}", fontsize=8, x=0.01, ha="left"
         )
-        axes = sub.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False)
+        # equal limits are set on every panel: shared axes would add nothing but a cost
+        # quadratic in the panels (matplotlib updates every sibling on every draw)
+        axes = sub.subplots(nrow, ncol, squeeze=False)
         for ax in axes.flat[len(group) :]:
             ax.set_visible(False)
         for k, (ax, (_, run)) in enumerate(zip(axes.flat, group.iterrows())):

@@ -98,7 +98,9 @@ def published_stage(name: str, published: ModelParameters, names, reason: str, *
 
 def fit_resistance(hfr: pd.DataFrame, k7_fixed: float) -> StageResult:
     """OLS of ``ln(asr)`` on ``1/T``; k7 held at ``k7_fixed``, k5 = exp(b0 - k7)."""
-    import statsmodels.api as sm  # lazy: 1.7 s of import for jobs that only plot
+    # lazy, and the module rather than statsmodels.api (which imports all of statsmodels)
+    from statsmodels.regression.linear_model import OLS
+    from statsmodels.tools.tools import add_constant
 
     for col in ("T_K", "asr_ohm_cm2"):
         if col not in hfr.columns:
@@ -111,7 +113,7 @@ def fit_resistance(hfr: pd.DataFrame, k7_fixed: float) -> StageResult:
         )
     if np.any(R <= 0):
         raise IdentificationError("hfr: asr_ohm_cm2 must be > 0 for the log-linear fit")
-    res = sm.OLS(np.log(R), sm.add_constant(1.0 / T, has_constant="add")).fit()
+    res = OLS(np.log(R), add_constant(1.0 / T, has_constant="add")).fit()
     b0, k6 = float(res.params[0]), float(res.params[1])
     k5 = float(np.exp(b0 - k7_fixed))
     pred = k5 * np.exp(k6 / T + k7_fixed)
@@ -156,7 +158,7 @@ def fit_open_circuit(
     The term of each factor in ``fixed_factors`` (constant in the data) is held at its
     ``published`` value and dropped from the regression.
     """
-    import statsmodels.api as sm  # lazy: 1.7 s of import for jobs that only plot
+    from statsmodels.regression.linear_model import OLS  # lazy, as in fit_resistance
 
     for col in ("T_K", "C_M_mol_L", "F_A_sccm", voltage_column):
         if col not in ocv.columns:
@@ -175,7 +177,7 @@ def fit_open_circuit(
             f"open circuit: need >= {len(free) + 1} j = 0 points spanning the varying "
             f"factors, got {len(X)} point(s) of rank {rank} of {len(free)}"
         )
-    res = sm.OLS(y, X).fit()
+    res = OLS(y, X).fit()
     names = [OPEN_CIRCUIT_NAMES[i] for i in free]
     values = {n: float(v) for n, v in zip(names, res.params)}
     ses = {n: float(v) for n, v in zip(names, res.bse)}

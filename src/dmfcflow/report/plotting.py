@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+import time
 from pathlib import Path
 
 import matplotlib
@@ -154,5 +156,9 @@ def savefig(fig, path) -> None:
     """Save ``fig`` with fixed metadata (byte-identical reruns) and close it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
     fig.savefig(path, metadata=_METADATA.get(path.suffix.lower()), bbox_inches="tight")
     plt.close(fig)
+    logging.getLogger("dmfcflow.figures").info(
+        "wrote %s in %.2f s", path.name, time.perf_counter() - start
+    )

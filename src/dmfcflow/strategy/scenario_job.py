@@ -93,11 +93,15 @@ def solve_scenario(
     outputs: Mapping[tuple[str, str], str],
     uncertainty: Mapping[str, str] | None = None,
     crossover_path=None,
+    processes: int = 1,
 ) -> None:
     """Solve every (kind, algorithm) of ``outputs`` and write each to its JSON path.
 
     ``uncertainty``: the robust band's ``ensemble`` and ``mismatch`` files (empty for
-    nominal coefficients or a manual margin_pct). An infeasible kind is a result."""
+    nominal coefficients or a manual margin_pct). An infeasible kind is a result. The
+    solves are independent and seeded, so ``processes`` worker processes
+    (:func:`dmfcflow.parallel.map_processes`) give the same JSONs as one."""
+    from dmfcflow.parallel import map_processes
     from dmfcflow.strategy import model_voltage_fn
     from dmfcflow.strategy.io import coefficients_digest, load_coefficients
     from dmfcflow.strategy.robust import job_uncertainty
@@ -107,10 +111,16 @@ def solve_scenario(
     nominal = model_voltage_fn(coefficients)
     unc = job_uncertainty(dict(uncertainty or {}), settings.confidence)
     digest = coefficients_digest(coefficients)
-    for (kind, algorithm), path in outputs.items():
+
+    def solve_pair(pair):
+        kind, algorithm = pair
         log.info("solving %s %s with %s", name, kind, algorithm)
         strategy = solve_one(kind, algorithm, name, settings, nominal, unc, crossover_path, digest)
-        write_json(strategy.to_json(), path)
+        return strategy.to_json()
+
+    documents = map_processes(solve_pair, outputs, processes)
+    for document, path in zip(documents, outputs.values(), strict=True):
+        write_json(document, path)
 
 
 def _solved(name: str, scenario: Mapping, bounds: Mapping, coefficients_path, strategy_paths):
