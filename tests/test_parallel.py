@@ -61,3 +61,11 @@ def test_blas_pin_reaches_numpy_and_children():
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == str(["1"] * len(BLAS_THREAD_VARIABLES))
+
+
+def test_without_a_safe_fork_the_work_runs_here(monkeypatch):
+    import dmfcflow.parallel as parallel
+
+    monkeypatch.setattr(parallel, "FORK_SAFE", False)
+    results = parallel.map_processes(_square_and_pid, range(3), 2)
+    assert results == [(x * x, os.getpid()) for x in range(3)]

@@ -28,6 +28,11 @@ BLAS_THREAD_VARIABLES: tuple[str, ...] = (
 )
 
 
+#: Forked workers only on Linux: on macOS, numpy's Accelerate BLAS is not safe to use
+#: after a fork, so the work runs in the job's process there (same results, one core).
+FORK_SAFE = sys.platform.startswith("linux")
+
+
 def single_blas_thread() -> None:
     """Set every BLAS/OpenMP thread variable to 1 for this process and its children.
 
@@ -43,13 +48,14 @@ def single_blas_thread() -> None:
 def map_processes(fn: Callable, items: Iterable, processes: int) -> list:
     """``[fn(item) for item in items]``, in order, on up to ``processes`` forked workers.
 
-    ``processes <= 1`` (or a single item) runs in this process. Workers are forked, so
+    ``processes <= 1`` (or a single item) runs in this process, as does every call where
+    forking is not safe (:data:`FORK_SAFE`). Workers are forked, so
     ``fn`` and the items need not be picklable beyond what a fork copies; the results
     travel back pickled. Every worker inherits this process's BLAS thread count (see
     :func:`single_blas_thread`) and its log handlers."""
     items = list(items)
     processes = min(int(processes), len(items))
-    if processes <= 1:
+    if processes <= 1 or not FORK_SAFE:
         return [fn(item) for item in items]
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
