@@ -145,3 +145,35 @@ def snakemake(cwd: Path, *args: str, check: bool = True, cores: bool = True):
             f"{proc.stdout[-3000:]}\n{proc.stderr[-6000:]}"
         )
     return proc
+
+
+# --- The session's one run of the shipped study (workflow tier) ------------------------
+
+SINGLE_TARGETS = ("results/reports/scenario_tight_band.html", "results/reports/campaign.html")
+
+
+@pytest.fixture(scope="session")
+def run(tmp_path_factory):
+    """The session's one run of the shipped study in a copy of the repository: (copy,
+    {target: seconds}). It is split into single targets on the clean copy, so that each
+    is shown to build alone: first one scenario report, then the campaign report, then
+    everything else (target "all"). Tests that change it restore it; tests that need a
+    variant copy it (:func:`copy_run`)."""
+    import time
+
+    d = copy_repo(tmp_path_factory.mktemp("workflow"))
+    seconds = {}
+    for target in (*SINGLE_TARGETS, "all"):
+        t0 = time.perf_counter()
+        snakemake(d, *([] if target == "all" else [target]))
+        seconds[target] = time.perf_counter() - t0
+    return d, seconds
+
+
+def copy_run(src: Path, dest: Path) -> Path:
+    """A copy of a finished run (``results/``, ``.snakemake/`` records, mtimes kept), so
+    that a variant reruns only what its change touches."""
+    shutil.copytree(
+        src, dest, ignore=shutil.ignore_patterns("locks", "incomplete", "shadow", "__pycache__")
+    )
+    return dest

@@ -2,12 +2,12 @@
 
 With the default config, no strategy that the outputs call "within band" may leave its
 band in the steady-state plant check on the bench: every shipped scenario plus one at
-+-10 %. Runs Snakemake on a copy of the workflow up to the plant checks.
++-10 %. Runs Snakemake up to the plant checks on a copy of the session's run of the
+shipped study (``conftest.run``), so only the added scenario is solved.
 """
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +15,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from conftest import copy_run
 
 from dmfcflow.strategy import Strategy
 
@@ -25,12 +26,10 @@ EXTRA_SCENARIO = {"V_set_V": 0.30, "j_min_A_cm2": 0.02, "j_max_A_cm2": 0.06, "ba
 
 
 @pytest.fixture(scope="module")
-def results(tmp_path_factory):
-    d = tmp_path_factory.mktemp("deployment_wf")
-    for name in ("Snakefile", "pyproject.toml"):
-        shutil.copy(ROOT / name, d)
-    for folder in ("workflow", "config", "data"):
-        shutil.copytree(ROOT / folder, d / folder)
+def results(run, tmp_path_factory):
+    """The session's shipped study plus the +-10 % scenario: a copy of the session run,
+    so that only the new scenario's jobs run."""
+    d = copy_run(run[0], tmp_path_factory.mktemp("deployment_wf") / "repo")
     extra = d / "config" / "extra.yaml"
     extra.write_text(yaml.safe_dump({"scenarios": {"pm10": EXTRA_SCENARIO}}))
     scenarios = [*yaml.safe_load((ROOT / "config/config.yaml").read_text())["scenarios"], "pm10"]
@@ -40,6 +39,9 @@ def results(tmp_path_factory):
     cmd += ["--configfile", "config/config.yaml", str(extra)]
     proc = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-4000:]
+    lines = proc.stderr.splitlines()
+    ran = {line.split()[1].rstrip(":") for line in lines if line.startswith("rule ")}
+    assert ran <= {"strategy_scenario"}, ran  # the shipped scenarios were up to date
     return d, scenarios
 
 

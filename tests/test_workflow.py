@@ -16,25 +16,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import ROOT, copy_repo, host_snakefile
+from conftest import ROOT, SINGLE_TARGETS, copy_repo, host_snakefile
 from conftest import snakemake as _snakemake
 from test_notebooks import notebook_parameters
 
 pytestmark = pytest.mark.workflow
-
-SINGLE_TARGETS = ("results/reports/scenario_tight_band.html", "results/reports/campaign.html")
-
-
-@pytest.fixture(scope="session")
-def run(tmp_path_factory):
-    """The session's one run: (copy, {target: seconds}); target "all" is the rest."""
-    d = copy_repo(tmp_path_factory.mktemp("workflow"))
-    seconds = {}
-    for target in (*SINGLE_TARGETS, "all"):
-        t0 = time.perf_counter()
-        _snakemake(d, *([] if target == "all" else [target]))
-        seconds[target] = time.perf_counter() - t0
-    return d, seconds
 
 
 @pytest.fixture(scope="session")
