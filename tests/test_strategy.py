@@ -826,3 +826,95 @@ def test_references_share_one_grid_evaluation():
     assert again[1] is V and not V.flags.writeable
     assert np.array_equal(V, toy_linear(X, j))
     assert grid_voltages(toy_limited, BOUNDS, 4, j)[1] is not V
+
+
+def _polished_cover_one_probe_at_a_time(scenario, voltage_fn, bounds, X, V, j, n_polish):
+    """The polished covering as it was before the probes were batched: a bisection on the
+    section end, one probe (one :func:`polish_minimax` without SLSQP) at a time (the oracle)."""
+    from dmfcflow.strategy.reference import polish_minimax
+    from dmfcflow.strategy.regular import section_record
+
+    m, band_pct = j.size, scenario.design_band_pct
+    with np.errstate(invalid="ignore"):
+        dev = np.abs((V - scenario.V_set_V) / scenario.V_set_V) * 100.0
+    dev = np.where(np.isfinite(dev), dev, np.inf)
+    sections, i, probes = [], 0, []
+    while i < m - 1:
+        run = np.maximum.accumulate(dev[:, i:], axis=1)
+        grid_min = run.min(axis=0)
+
+        def section_x(k, run=run, grid_min=grid_min, i=i):
+            t = k - i
+            order = np.lexsort((np.arange(len(X)), run[:, t]))
+            if grid_min[t] <= band_pct:
+                return X[int(order[0])]
+            order = [c for c in order[:n_polish] if np.isfinite(run[c, t])]
+            if not order:
+                return None
+            problem = RegularProblem(scenario, voltage_fn, bounds, j[i : k + 1])
+            x, f = polish_minimax(problem, bounds, [X[c] for c in order], slsqp=False)
+            probes.append(f <= band_pct)
+            return x if f <= band_pct else None
+
+        lo = max(i + int(np.sum(grid_min <= band_pct)) - 1, i)
+        best_x = section_x(lo) if lo > i else None
+        hi = m - 1
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            x = section_x(mid)
+            if x is not None:
+                lo, best_x = mid, x
+            else:
+                hi = mid - 1
+        if lo <= i or best_x is None:
+            return sections, (0 if (i == 0 and section_x(0) is None) else i + 1), probes
+        sections.append(section_record(best_x, j, i, lo, voltage_fn))
+        i = lo
+    return sections, None, probes
+
+
+def test_batched_bisection_probes_give_the_one_at_a_time_cover():
+    """The adaptive reference's probes polished together (the failing bisection chain in
+    one lockstep, the probes after a held one abandoned) give the schedule of one probe
+    at a time, bit for bit, on a robust band: sections whose ends only the polish
+    reaches, probes that fail and hold, and a range the band cannot cover."""
+    from dmfcflow.model.parameters import published_parameters
+    from dmfcflow.strategy import model_voltage_fn
+    from dmfcflow.strategy.reference import _polished_cover, grid_voltages
+    from dmfcflow.strategy.robust import Uncertainty, robust_voltage_fn
+
+    p = published_parameters()
+    p = p.replace(k4=p["k4"] + 0.4, name="k4+0.4")
+    rng = np.random.default_rng(7)
+    members = tuple(
+        p.replace(k4=p["k4"] + 0.004 * rng.normal(), k5=p["k5"] * (1 + 0.03 * rng.normal()))
+        for _ in range(16)
+    )
+    unc = Uncertainty(p, members, mismatch_V=0.002, confidence=0.95)
+    scenario = dataclasses.replace(BASE, band_pct=10.0)
+    voltage_fn = robust_voltage_fn(model_voltage_fn(p), unc, scenario.V_set_V)
+    j = scenario.j_grid(11)
+    X, V = grid_voltages(voltage_fn, BOUNDS, 4, j)
+    ours = _polished_cover(scenario, voltage_fn, BOUNDS, X, V, j, 2)
+    *oracle, held = _polished_cover_one_probe_at_a_time(scenario, voltage_fn, BOUNDS, X, V, j, 2)
+    assert any(held) and not all(held) and len(oracle[0]) > 1 and oracle[1] is not None
+    assert ours[1] == oracle[1]
+    assert [s.to_json() for s in ours[0]] == [s.to_json() for s in oracle[0]]
+
+
+def test_polish_sections_is_polish_minimax_per_section():
+    """Several sections polished in one lockstep: each one's numbers are those of
+    :func:`polish_minimax` on that section alone (without SLSQP)."""
+    from dmfcflow.strategy.reference import polish_minimax, polish_sections
+
+    j = BASE.j_grid(11)
+    starts = [
+        BOUNDS.xl + u * SPAN
+        for u in ([0.6, 0.5, 0.5, 0.5], [0.9, 0.1, 0.8, 0.2], [0.55, 0.9, 0.1, 0.7])
+    ]
+    probes = [(11, starts), (6, starts[:2]), (2, starts[1:])]
+    batched = polish_sections(BASE, toy_limited, BOUNDS, j, probes)
+    for (n, st), (x, f) in zip(probes, batched, strict=True):
+        problem = RegularProblem(BASE, toy_limited, BOUNDS, j[:n])
+        x_alone, f_alone = polish_minimax(problem, BOUNDS, st, slsqp=False)
+        assert np.array_equal(x, x_alone) and f == f_alone

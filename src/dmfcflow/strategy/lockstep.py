@@ -109,6 +109,36 @@ def nelder_mead_steps(x0, lb, ub, *, xatol: float, fatol: float, maxiter: int):
     return NelderMeadResult(sim[0], float(np.min(fsim)), iterations, nfev)
 
 
+def lockstep(runs, evaluate: Callable, prune: Callable | None = None) -> list:
+    """Drive generator ``runs`` in lockstep; one result per run, in order.
+
+    Each run yields points (k, n), is sent their values (k,) and returns its result.
+    Every round, the requests of all pending runs go in one call ``evaluate(P, owner)``
+    (``owner[r]``: index of the run that asked for row r of P); ``evaluate`` must treat
+    rows independently. ``prune(values, owner)`` (optional), after each round, names the
+    runs to abandon: their result stays None.
+    """
+    results: list = [None] * len(runs)
+    pending = {i: next(run) for i, run in enumerate(runs)}
+    while pending:
+        order = list(pending)
+        points = [pending[i] for i in order]
+        sizes = [len(p) for p in points]
+        owner = np.repeat(order, sizes)
+        values = np.asarray(evaluate(np.concatenate(points), owner), dtype=float)
+        offsets = np.cumsum([0] + sizes)
+        for i, a, b in zip(order, offsets[:-1], offsets[1:], strict=True):
+            try:
+                pending[i] = runs[i].send(values[a:b].copy())
+            except StopIteration as done:
+                results[i] = done.value
+                del pending[i]
+        if prune is not None:
+            for i in prune(values, owner):
+                pending.pop(i, None)
+    return results
+
+
 def lockstep_nelder_mead(
     objective: Callable[[np.ndarray], np.ndarray], starts, lb, ub, **options
 ) -> list[NelderMeadResult]:
@@ -119,17 +149,4 @@ def lockstep_nelder_mead(
     start, in order.
     """
     runs = [nelder_mead_steps(x0, lb, ub, **options) for x0 in starts]
-    results: list[NelderMeadResult | None] = [None] * len(runs)
-    pending = {i: next(run) for i, run in enumerate(runs)}
-    while pending:
-        order = list(pending)
-        points = [pending[i] for i in order]
-        values = np.asarray(objective(np.concatenate(points)), dtype=float)
-        offsets = np.cumsum([0] + [len(p) for p in points])
-        for i, a, b in zip(order, offsets[:-1], offsets[1:], strict=True):
-            try:
-                pending[i] = runs[i].send(values[a:b].copy())
-            except StopIteration as done:
-                results[i] = done.value
-                del pending[i]
-    return results
+    return lockstep(runs, lambda points, owner: objective(points))

@@ -24,7 +24,7 @@ from scipy.optimize import minimize
 
 from dmfcflow.strategy.adaptive import adaptive_strategy
 from dmfcflow.strategy.batched import PointCache, batched_jacobian
-from dmfcflow.strategy.lockstep import lockstep_nelder_mead
+from dmfcflow.strategy.lockstep import lockstep, lockstep_nelder_mead, nelder_mead_steps
 from dmfcflow.strategy.problems import (
     DecisionBounds,
     RegularProblem,
@@ -320,7 +320,12 @@ def reference_adaptive(
 
 
 def _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish):
-    """Greedy covering whose steps reach as far as grid start + polishing allows."""
+    """Greedy covering whose steps reach as far as grid start + polishing allows.
+
+    Each step bisects on the section end k. The probes the bisection makes while every
+    probe fails (most do) are polished together (:func:`polish_sections`); the walk
+    through them is the sequential bisection's, so the schedule is the same.
+    """
     m = j.size
     band_pct = scenario.design_band_pct
     with np.errstate(invalid="ignore"):
@@ -332,37 +337,137 @@ def _polished_cover(scenario, voltage_fn, bounds, X, V, j, n_polish):
         run = np.maximum.accumulate(dev[:, i:], axis=1)  # run[c, t]: worst over i..i+t
         grid_min = run.min(axis=0)  # non-decreasing in t
 
-        def section_x(k, run=run, grid_min=grid_min, i=i):
-            """An operating point keeping [j_i, j_k] in the band, or None."""
-            t = k - i
-            best_c = int(np.lexsort((np.arange(len(X)), run[:, t]))[0])
-            if grid_min[t] <= band_pct:
-                return X[best_c]
-            order = np.lexsort((np.arange(len(X)), run[:, t]))[: int(n_polish)]
-            order = [c for c in order if np.isfinite(run[c, t])]
-            if not order:
-                return None
-            problem = RegularProblem(scenario, voltage_fn, bounds, j[i : k + 1])
-            x, f = polish_minimax(problem, bounds, [X[c] for c in order], slsqp=False)
-            return x if f <= band_pct else None
+        def probe(ends, run=run, grid_min=grid_min, i=i):
+            """An operating point keeping [j_i, j_k] in the band, or None, for each end k
+            of ``ends`` up to the first that has one (the rest are not needed: None)."""
+            found: list = [None] * len(ends)
+            polish: list = []  # (position, starts) of the ends a polish decides
+            for pos, k in enumerate(ends):
+                t = k - i
+                order = np.lexsort((np.arange(len(X)), run[:, t]))
+                if grid_min[t] <= band_pct:
+                    found[pos] = X[int(order[0])]
+                    break
+                starts = [X[c] for c in order[: int(n_polish)] if np.isfinite(run[c, t])]
+                if starts:
+                    polish.append((pos, starts))
+            polished = polish_sections(
+                scenario,
+                voltage_fn,
+                bounds,
+                j[i:],
+                [(ends[pos] - i + 1, starts) for pos, starts in polish],
+                stop_below=band_pct,
+            )
+            for (pos, _), result in zip(polish, polished, strict=True):
+                if result is not None and result[1] <= band_pct:
+                    found[pos] = result[0]
+            return found
 
         lo = i + int(np.sum(grid_min <= band_pct)) - 1  # furthest end the grid reaches
         lo = max(lo, i)
-        best_x = section_x(lo) if lo > i else None
+        best_x = probe([lo])[0] if lo > i else None
         hi = m - 1
         while lo < hi:
-            mid = (lo + hi + 1) // 2
-            x = section_x(mid)
-            if x is not None:
-                lo, best_x = mid, x
-            else:
-                hi = mid - 1
+            chain = _bisection_chain(lo, hi)  # the probes while each one fails
+            for k, x in zip(chain, probe(chain), strict=True):
+                if x is not None:
+                    lo, best_x = k, x
+                    break
+                hi = k - 1
         if lo <= i or best_x is None:
-            fail = 0 if (i == 0 and section_x(0) is None) else i + 1
+            fail = 0 if (i == 0 and probe([0])[0] is None) else i + 1
             return sections, fail
         sections.append(section_record(best_x, j, i, lo, voltage_fn))
         i = lo
     return sections, None
+
+
+def _bisection_chain(lo: int, hi: int) -> list[int]:
+    """The ends ``(lo + hi + 1) // 2`` a bisection for the largest feasible end in
+    [lo, hi] probes as long as every probe fails (hi moves to the probe - 1)."""
+    chain = []
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        chain.append(mid)
+        hi = mid - 1
+    return chain
+
+
+def polish_sections(
+    scenario: Scenario,
+    voltage_fn: VoltageFn,
+    bounds: DecisionBounds,
+    j,
+    probes,
+    stop_below: float | None = None,
+) -> list:
+    """:func:`polish_minimax` without SLSQP of several sections in one lockstep.
+
+    ``probes``: ``(n_points, starts)`` per section, the section being the first
+    ``n_points`` of the grid ``j`` (A/cm2). Every point is scored on its own section; one
+    call of the voltage function evaluates the requests of all runs (on the longest
+    section). Returns ``(x, max_abs_pct)`` per probe, the numbers of
+    ``polish_minimax(RegularProblem(scenario, voltage_fn, bounds, j[:n_points]), bounds,
+    starts, slsqp=False)``.
+
+    With ``stop_below``, a probe is abandoned (None) once an earlier probe of the list has
+    evaluated a point at or below it: Nelder-Mead keeps every point better than its best
+    vertex, so that earlier probe ends at or below ``stop_below`` too.
+    """
+    j = np.asarray(j, dtype=float)
+    span = bounds.xu - bounds.xl
+    n_points = np.array([n for n, _ in probes], dtype=int)
+    V_set = scenario.V_set_V
+
+    def objectives(U, section):
+        """max |dev| (%) of each row on its section (1e6 where undefined)."""
+        X = bounds.clip(np.atleast_2d(bounds.xl + np.clip(U, 0.0, 1.0) * span))
+        n = n_points[section]
+        Vx = np.asarray(voltage_fn(X, j[: n.max()]), dtype=float)
+        dev = np.abs(relative_deviation(Vx, V_set)) * 100.0
+        inside = np.arange(dev.shape[1])[None, :] < n[:, None]
+        undefined = np.any(inside & ~np.isfinite(dev), axis=1)
+        return np.where(undefined, 1e6, np.max(np.where(inside, dev, -1.0), axis=1))
+
+    def to_x(u):
+        return bounds.xl + np.clip(u, 0.0, 1.0) * span
+
+    U0 = [(np.asarray(x0, dtype=float) - bounds.xl) / span for _, st in probes for x0 in st]
+    section = np.array([p for p, (_, st) in enumerate(probes) for _ in st], dtype=int)
+    if section.size == 0:
+        return [(None, np.inf) for _ in probes]
+    F0 = objectives(np.array(U0), section)
+    runs = [nelder_mead_steps(u0, np.zeros(4), np.ones(4), **NM_OPTIONS) for u0 in U0]
+    abandoned = np.zeros(len(probes), dtype=bool)
+
+    def prune(values, owner):
+        held = section[owner][values <= stop_below]
+        if held.size:
+            abandoned[held.min() + 1 :] = True
+        return [r for r in range(len(runs)) if abandoned[section[r]]]
+
+    results = lockstep(
+        runs,
+        lambda points, owner: objectives(points, section[owner]),
+        None if stop_below is None else prune,
+    )
+    done = np.array([r for r in range(len(runs)) if not abandoned[section[r]]], dtype=int)
+    U1 = np.clip(np.array([results[r].x for r in done]), 0.0, 1.0) if done.size else None
+    F1 = dict(zip(done, objectives(U1, section[done]), strict=True)) if done.size else {}
+    out: list = []
+    for p in range(len(probes)):
+        if abandoned[p]:
+            out.append(None)
+            continue
+        best_x, best_f = None, np.inf
+        for r in np.flatnonzero(section == p):
+            if F0[r] < best_f:
+                best_f, best_x = float(F0[r]), to_x(U0[r])
+            if F1[r] < best_f:
+                best_f, best_x = float(F1[r]), to_x(np.clip(results[r].x, 0.0, 1.0))
+        out.append((best_x, best_f))
+    return out
 
 
 def certify(
