@@ -48,14 +48,27 @@ def candidate_grid(bounds: DecisionBounds, n_points: int) -> np.ndarray:
     return np.stack([g.ravel() for g in mesh], axis=1)
 
 
-#: Candidates per model call on the grid: blocks this small keep the ensemble's
-#: (members x candidates x j) temporaries in the CPU cache (faster than larger blocks).
-GRID_BATCH = 256
+#: Values (coefficient sets x candidates x j) of one model temporary on the grid. Larger
+#: temporaries are mapped and unmapped by the allocator at every operation, and their
+#: page faults cost more than the arithmetic (the 11^4 grid of the robust band, 18 sets
+#: at 81 j: 1.8 s CPU in blocks of 256 candidates, 0.6 s in blocks of 14).
+GRID_BLOCK_VALUES = 256 * 81
 
 _GRID_MEMO: dict = {}
 
 
-def _batched_voltage(voltage_fn: VoltageFn, X, j, batch: int = GRID_BATCH):
+def grid_block(voltage_fn: VoltageFn, m: int) -> int:
+    """Candidates per call of ``voltage_fn`` on ``m`` current densities (A/cm2) when a
+    whole grid is evaluated: :data:`GRID_BLOCK_VALUES` over the coefficient sets it
+    evaluates per point (``voltage_fn.coefficient_sets``, 1 without)."""
+    sets = int(getattr(voltage_fn, "coefficient_sets", 1))
+    return max(1, GRID_BLOCK_VALUES // (max(int(m), 1) * sets))
+
+
+def blocked_voltage(voltage_fn: VoltageFn, X, j):
+    """``voltage_fn(X, j)`` (N, m), evaluated in blocks of :func:`grid_block` candidates."""
+    j = np.asarray(j, dtype=float)
+    batch = grid_block(voltage_fn, j.size)
     return np.concatenate(
         [np.asarray(voltage_fn(X[i : i + batch], j)) for i in range(0, len(X), batch)]
     )
@@ -73,7 +86,7 @@ def grid_voltages(voltage_fn: VoltageFn, bounds: DecisionBounds, grid_points: in
     if last is not None and last[0] is voltage_fn and last[1] == key:
         return last[2], last[3]
     X = candidate_grid(bounds, grid_points)
-    V = _batched_voltage(voltage_fn, X, j)
+    V = blocked_voltage(voltage_fn, X, j)
     V.setflags(write=False)
     _GRID_MEMO["last"] = (voltage_fn, key, X, V)
     return X, V

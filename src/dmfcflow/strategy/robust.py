@@ -132,6 +132,8 @@ def robust_voltage_fn(nominal: VoltageFn, unc: Uncertainty, V_set_V: float) -> V
         return np.where(np.abs(hi - V_set_V) >= np.abs(lo - V_set_V), hi, lo)
 
     voltage_fn.__name__ = f"robust[q={unc.confidence:g}]"
+    # the nominal model, the fitted set and every member per point (grid blocks)
+    voltage_fn.coefficient_sets = len(unc.members) + 2
     return voltage_fn
 
 

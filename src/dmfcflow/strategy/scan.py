@@ -29,10 +29,8 @@ from dmfcflow.strategy.objectives import (
     weight_normaliser,
 )
 from dmfcflow.strategy.problems import DecisionBounds, VoltageFn, relative_deviation
-from dmfcflow.strategy.reference import candidate_grid, run_ends
+from dmfcflow.strategy.reference import blocked_voltage, candidate_grid, run_ends
 
-#: Candidates per model call (small blocks keep the temporaries in the CPU cache).
-BATCH = 256
 #: Relative shrink of the band inside the SLSQP polish, so that the polished optimum (on
 #: the band constraint) stays within the band after rounding.
 POLISH_BAND_SHRINK = 1e-9
@@ -81,9 +79,7 @@ class GridScan:
     @classmethod
     def of_points(cls, voltage_fn, efficiency_fn, X, j_grid, weights=None) -> GridScan:
         j = np.asarray(j_grid, dtype=float)
-        V = np.concatenate(
-            [np.asarray(voltage_fn(X[i : i + BATCH], j)) for i in range(0, len(X), BATCH)]
-        )
+        V = blocked_voltage(voltage_fn, X, j)
         eta = eta_of(efficiency_fn, V, X, j, voltage_fn)
         w = np.ones_like(j) if weights is None else np.asarray(weights, dtype=float)
         return cls(np.asarray(X, dtype=float), j, V, eta, w)
