@@ -175,6 +175,34 @@ def test_shared_polish_moves_a_switch_point_to_the_analytic_optimum():
     assert sum(vals) / 0.04 == pytest.approx(ADAPTIVE_OPTIMUM, rel=1e-4)
 
 
+def test_shared_polish_polishes_each_section_once(monkeypatch):
+    """A switch moved back re-polishes a section from a point it was polished from: the
+    polish is kept, not redone. Each section polish is deterministic (a fresh one gives
+    the same numbers), so the schedule is the one that re-polishes."""
+    from dmfcflow.strategy import scan
+
+    polish, calls = scan.polish_efficiency, []
+
+    def counted(*args):
+        calls.append((args, polish(*args)))
+        return calls[-1][1]
+
+    monkeypatch.setattr(scan, "polish_efficiency", counted)
+    j = SCEN.j_grid(41)
+    w = np.ones_like(j)
+    first = BOUNDS.xl + np.array([0.35, 1.0, 0.5, 0.5]) * SPAN
+    second = BOUNDS.xl + np.array([0.5, 1.0, 0.5, 0.5]) * SPAN
+    pts, idx, _ = polish_schedule(
+        toy_voltage, toy_efficiency, BOUNDS, j, w, 0.3, 0.2, [first, second], [0, 10, 40]
+    )
+    assert idx == [0, 20, 40]
+    keys = [(a[3].tobytes(), a[7].tobytes()) for a, _ in calls]  # section grid, start
+    assert len(keys) == len(set(keys))
+    for args, (x, value) in calls:
+        x_again, value_again = polish(*args)
+        assert np.array_equal(x, x_again) and value == value_again
+
+
 def test_band_voltage_decides_the_band_and_the_model_voltage_the_efficiency():
     """Robust kinds hold the band on the prediction band edge; their efficiency is the
     nominal model's, so the optimised mean eta is the reported one."""

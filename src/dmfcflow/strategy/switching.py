@@ -105,11 +105,15 @@ def polish_schedule(
 
     j = np.asarray(j, dtype=float)
     w = np.asarray(weights, dtype=float)
+    done: dict = {}  # a switch moved back re-polishes a section from the same point
 
     def polish(x, a, b):
-        return polish_efficiency(
-            voltage_fn, efficiency_fn, bounds, j[a : b + 1], w[a : b + 1], V_set_V, band, x
-        )
+        key = (np.asarray(x, dtype=float).tobytes(), a, b)
+        if key not in done:
+            done[key] = polish_efficiency(
+                voltage_fn, efficiency_fn, bounds, j[a : b + 1], w[a : b + 1], V_set_V, band, x
+            )
+        return done[key]
 
     idx = [int(i) for i in idx]
     pts, vals = [], []
