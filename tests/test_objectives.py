@@ -270,6 +270,25 @@ def test_adaptive_front_gives_the_analytic_best_per_adjustment_count():
     assert (front["max_abs_deviation_pct"] <= SCEN.band_pct + 1e-6).all()
 
 
+def test_scan_keeps_the_band_table_of_the_last_band(monkeypatch):
+    """Schedules of one band for several section counts build its section table once;
+    the kept table is the one a fresh scan builds, so the schedules are too."""
+    j = SCEN.j_grid(21)
+    scan = GridScan.build(toy_voltage, toy_efficiency, BOUNDS, 5, j, np.ones_like(j))
+    fresh = GridScan.build(toy_voltage, toy_efficiency, BOUNDS, 5, j, np.ones_like(j))
+    built = []
+    table = GridScan.section_table
+    monkeypatch.setattr(
+        GridScan, "section_table", lambda self, inband: built.append(1) or table(self, inband)
+    )
+    runs = [scan.best_schedules(0.3, band, K) for band, K in ((0.2, 1), (0.2, 3), (0.1, 2))]
+    runs.append(scan.best_schedules(0.3, 0.2, 2))
+    assert len(built) == 3  # 0.2, 0.1, then 0.2 again
+    for (band, K), run in zip(((0.2, 1), (0.2, 3), (0.1, 2), (0.2, 2)), runs, strict=True):
+        assert run == fresh.best_schedules(0.3, band, K)
+    assert not scan.band_table(0.3, 0.2)[0].flags.writeable
+
+
 def steep_voltage(X, j):
     """V = 0.15 + 0.2 u_T + 0.1 u_C - 3 j: regular strategies fail narrow bands."""
     u = _u(X)

@@ -118,13 +118,25 @@ class GridScan:
             arg[a, b] = np.where(np.isfinite(S[a, b]), useful[cand[best]], -1)
         return S, arg
 
+    def band_table(self, V_set_V: float, band: float):
+        """:meth:`section_table` of the band (read-only). The last one is kept: a front and
+        a certification ask for the schedules of one band for several section counts."""
+        key = (float(V_set_V), float(band))
+        last = self.__dict__.get("_last_band_table")
+        if last is None or last[0] != key:
+            tables = self.section_table(self.in_band(V_set_V, band))
+            for table in tables:
+                table.setflags(write=False)
+            last = self._last_band_table = (key, tables)
+        return last[1]
+
     def best_schedules(self, V_set_V: float, band: float, max_sections: int) -> list[dict]:
         """For K = 1..max_sections: the most efficient schedule of K sections in the band.
 
         Each entry: ``{"n_sections", "mean_eta" (None if impossible), "sections"}`` with
         sections ``(candidate, i_start, i_end)``.
         """
-        S, arg = self.section_table(self.in_band(V_set_V, band))
+        S, arg = self.band_table(V_set_V, band)
         m = self.j.size
         best = np.full(m, -np.inf)
         best[0] = 0.0
