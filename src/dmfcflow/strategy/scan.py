@@ -29,10 +29,8 @@ from dmfcflow.strategy.objectives import (
     weight_normaliser,
 )
 from dmfcflow.strategy.problems import DecisionBounds, VoltageFn, relative_deviation
-from dmfcflow.strategy.reference import candidate_grid, run_ends
+from dmfcflow.strategy.reference import blocked_voltage, candidate_grid, run_ends
 
-#: Candidates per model call (small blocks keep the temporaries in the CPU cache).
-BATCH = 256
 #: Relative shrink of the band inside the SLSQP polish, so that the polished optimum (on
 #: the band constraint) stays within the band after rounding.
 POLISH_BAND_SHRINK = 1e-9
@@ -81,9 +79,7 @@ class GridScan:
     @classmethod
     def of_points(cls, voltage_fn, efficiency_fn, X, j_grid, weights=None) -> GridScan:
         j = np.asarray(j_grid, dtype=float)
-        V = np.concatenate(
-            [np.asarray(voltage_fn(X[i : i + BATCH], j)) for i in range(0, len(X), BATCH)]
-        )
+        V = blocked_voltage(voltage_fn, X, j)
         eta = eta_of(efficiency_fn, V, X, j, voltage_fn)
         w = np.ones_like(j) if weights is None else np.asarray(weights, dtype=float)
         return cls(np.asarray(X, dtype=float), j, V, eta, w)
@@ -122,13 +118,25 @@ class GridScan:
             arg[a, b] = np.where(np.isfinite(S[a, b]), useful[cand[best]], -1)
         return S, arg
 
+    def band_table(self, V_set_V: float, band: float):
+        """:meth:`section_table` of the band (read-only). The last one is kept: a front and
+        a certification ask for the schedules of one band for several section counts."""
+        key = (float(V_set_V), float(band))
+        last = self.__dict__.get("_last_band_table")
+        if last is None or last[0] != key:
+            tables = self.section_table(self.in_band(V_set_V, band))
+            for table in tables:
+                table.setflags(write=False)
+            last = self._last_band_table = (key, tables)
+        return last[1]
+
     def best_schedules(self, V_set_V: float, band: float, max_sections: int) -> list[dict]:
         """For K = 1..max_sections: the most efficient schedule of K sections in the band.
 
         Each entry: ``{"n_sections", "mean_eta" (None if impossible), "sections"}`` with
         sections ``(candidate, i_start, i_end)``.
         """
-        S, arg = self.section_table(self.in_band(V_set_V, band))
+        S, arg = self.band_table(V_set_V, band)
         m = self.j.size
         best = np.full(m, -np.inf)
         best[0] = 0.0
