@@ -192,6 +192,33 @@ def test_vectorised_solve_equals_scalar_simulate():
         assert s.V_V[i] == pytest.approx(simulate(0.03, *X[i]).V_V, abs=1e-10)
 
 
+def test_repeated_requests_are_solved_once_with_the_same_bits(monkeypatch):
+    # a load cycle holds its operating point: many identical requests in every chunk of
+    # the Newton solve, beside distinct ones and some beyond the limiting current
+    import dmfcflow.bench.channel as channel
+
+    rng = np.random.default_rng(3)
+    held = X[rng.integers(0, 6, 1400)]
+    held[::7] = X[rng.integers(0, len(X), held[::7].shape[0])]
+    j = rng.choice([0.0, 0.02, 0.04, 0.06, 0.2], held.shape[0])
+    j[::11] = rng.uniform(0.0, 0.08, j[::11].size)
+    args = (j, held[:, 0], held[:, 1], held[:, 2], held[:, 3], P)
+    fast = solve(*args)
+    assert fast.limited.any() and not fast.limited.all()
+    calls = []
+    monkeypatch.setattr(
+        channel,
+        "_distinct_requests",
+        lambda jreq, *rest: calls.append(jreq.shape[0]) or (np.arange(jreq.shape[0]),) * 2,
+    )
+    slow = solve(*args)  # every request solved, as before the deduplication
+    assert len(calls) == -(-int((~fast.limited).sum()) // channel._CHUNK)
+    for name in ("V_V", "limited", "j_local_A_cm2", "co2_ppm", "methanol_out_mol_s"):
+        a, b = getattr(fast, name), getattr(slow, name)
+        assert a.shape == b.shape and a.tobytes() == b.tobytes(), name
+    assert fast.n_iterations == slow.n_iterations
+
+
 def test_step_response_settles_to_the_steady_state():
     before = dict(zip(("T_K", "C_M_mol_L", "F_M_ccm", "F_A_sccm"), (323.0, 1.0, 3.5, 93.6)))
     after = {**before, "F_M_ccm": 5.5, "F_A_sccm": 140.8}

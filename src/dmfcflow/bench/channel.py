@@ -222,15 +222,60 @@ def _newton_in_chunks(jreq, n_in, nO2_in, n_air, Q, A_s, N, s, tol, max_iter):
     )
 
 
+def _distinct_requests(jreq, n_in, nO2_in, n_air, Q, s: SegmentProperties):
+    """Rows of the first occurrence of every distinct request (bit pattern of all per-point
+    inputs, in their order) and, per request, the index of its distinct row."""
+    P = jreq.shape[0]
+    if P < 2:
+        return np.arange(P), np.arange(P)
+    per_point = [jreq, n_in, nO2_in, n_air, Q]
+    per_point += [
+        v
+        for v in (getattr(s, name) for name in SegmentProperties.__dataclass_fields__)
+        if isinstance(v, np.ndarray) and v.ndim == 2
+    ]
+    key = np.concatenate([np.broadcast_to(a, (P, a.shape[1])) for a in per_point], axis=1)
+    key = np.ascontiguousarray(key, dtype=float).view(np.uint64)
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(order.size)
+    return first[order], rank[inverse.reshape(-1)]
+
+
 def _newton(jreq, n_in, nO2_in, n_air, Q, A_s, N, s: SegmentProperties, tol, max_iter):
     """Newton solve of the equipotential channel for (P,) requests; chunked, active set.
 
     Returns local currents (P, N), cell voltage (P,), a 'reversed' flag (P,) and the
-    number of iterations of the slowest point.
+    number of iterations of the slowest point. Within a chunk, identical requests take
+    identical Newton paths, and the loops that run until every point of the chunk has
+    converged see the same set of distinct points, so each distinct request is solved
+    once (:func:`_newton_distinct`): the same bits, less work on held loads.
     """
     P = jreq.shape[0]
     if P > _CHUNK:
         return _newton_in_chunks(jreq, n_in, nO2_in, n_air, Q, A_s, N, s, tol, max_iter)
+    first, inverse = _distinct_requests(jreq, n_in, nO2_in, n_air, Q, s)
+    if first.size == P:
+        return _newton_distinct(jreq, n_in, nO2_in, n_air, Q, A_s, N, s, tol, max_iter)
+    jl, V, reversed_, n_done = _newton_distinct(
+        jreq[first],
+        n_in[first],
+        nO2_in[first],
+        n_air[first],
+        Q[first],
+        A_s,
+        N,
+        _subset(s, first),
+        tol,
+        max_iter,
+    )
+    return jl[inverse], V[inverse], reversed_[inverse], n_done
+
+
+def _newton_distinct(jreq, n_in, nO2_in, n_air, Q, A_s, N, s: SegmentProperties, tol, max_iter):
+    """:func:`_newton` of at most ``_CHUNK`` requests, all solved."""
+    P = jreq.shape[0]
     # initial guess: currents proportional to the local limits of a uniform draw
     jl = np.broadcast_to(jreq, (P, N)).copy()
     n, _, _, _ = _methanol_profile(jl, n_in, Q, A_s, s)
