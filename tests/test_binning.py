@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 from dmfcflow import identification as idf
-from dmfcflow.identification import bootstrap, stages
+from dmfcflow.identification import bootstrap, stages, varpro
 from dmfcflow.identification.binning import bin_curves
 from dmfcflow.model.parameters import published_parameters
 from dmfcflow.model.semi_empirical import cell_voltage, open_circuit_voltage
@@ -175,7 +175,7 @@ def nonlinear_sizes(monkeypatch):
         monkeypatch.setattr(module, "fit_closed_circuit_arrays", fit)
 
     recording(stages)
-    recording(bootstrap)
+    recording(varpro)  # the bootstrap's refit imports it from varpro when it runs
     return sizes
 
 

@@ -19,10 +19,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from dmfcflow.identification.binning import bin_curves
 from dmfcflow.identification.result import ConvergenceError, IdentificationError
-from dmfcflow.identification.stages import closed_circuit_data, fit_open_circuit
-from dmfcflow.identification.varpro import fit_closed_circuit_arrays, from_k
 from dmfcflow.model.parameters import PARAMETER_NAMES, ModelParameters
 
 #: Redraws allowed per requested replicate before the bootstrap gives up.
@@ -42,6 +39,10 @@ def refit(
     points: pd.DataFrame, fitted: ModelParameters, V_th_V: float, max_nfev: int
 ) -> ModelParameters:
     """Open- and closed-circuit stages refitted on ``points`` from the fitted optimum."""
+    # the fit stages (scipy.optimize) only here: reading an ensemble stays light
+    from dmfcflow.identification.stages import closed_circuit_data, fit_open_circuit
+    from dmfcflow.identification.varpro import fit_closed_circuit_arrays, from_k
+
     oc = fit_open_circuit(points[points["j_A_cm2"] == 0], V_th_V)
     partial = fitted.replace(**oc.values)
     _, X = closed_circuit_data(points, partial, "V_comp_V")
@@ -66,6 +67,8 @@ def bootstrap_ensemble(
     (:mod:`dmfcflow.identification.binning`), so a replicate's cost does not grow with
     the logging rate.
     """
+    from dmfcflow.identification.binning import bin_curves
+
     if n_bootstrap < 2:
         raise IdentificationError(f"robustness.n_bootstrap: need >= 2, got {n_bootstrap}")
     train, _ = bin_curves(train, max_points_per_run)

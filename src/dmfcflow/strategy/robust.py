@@ -31,7 +31,6 @@ import numpy as np
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.semi_empirical import voltage_grid
 from dmfcflow.strategy.problems import VoltageFn, relative_deviation
-from dmfcflow.strategy.regular import schedule_deviation
 from dmfcflow.strategy.types import Section, Strategy
 
 
@@ -137,6 +136,8 @@ def robust_voltage_fn(nominal: VoltageFn, unc: Uncertainty, V_set_V: float) -> V
 
 def envelope_deviation(strategy: Strategy, nominal: VoltageFn, unc: Uncertainty, j_grid):
     """Deviation range (%) of the prediction band over the strategy's sections."""
+    from dmfcflow.strategy.regular import schedule_deviation
+
     fn = robust_voltage_fn(nominal, unc, strategy.scenario.V_set_V)
     return schedule_deviation(strategy.sections, strategy.scenario, fn, j_grid)
 
@@ -155,6 +156,8 @@ def finish(
     cannot cover the range becomes ``infeasible_at_confidence``. Without (a manual
     ``margin_pct`` scenario), the nominal model decides.
     """
+    from dmfcflow.strategy.regular import schedule_deviation
+
     j = strategy.scenario.j_grid(strategy.j_grid_points or 2)
     nominal_dev = schedule_deviation(strategy.sections, strategy.scenario, nominal, j)
     extra: dict = {"nominal_model": not robust}
