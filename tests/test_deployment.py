@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from test_identification import synthetic_runs, truth_parameters
 
-from dmfcflow.analysis.lifetime import hours_to_leave
+from dmfcflow.analysis.lifetime import degradation_rate, hours_to_leave
 from dmfcflow.analysis.load_cycles import load_profile, metrics, play, switch_settling
 from dmfcflow.bench.dynamics import actuator_response
 from dmfcflow.identification.bootstrap import bootstrap_ensemble, resample_runs
@@ -250,6 +250,16 @@ def test_actuator_config_and_lifetime_hours():
     # 30 mV above the lower band edge at 0.3 mV/h: 100 h
     assert hours_to_leave(0.27 + 0.03, 0.30, 10.0, 3e-4, 5000.0) == pytest.approx(100.0)
     assert hours_to_leave(0.26, 0.30, 10.0, 3e-4, 5000.0) == 0.0
+
+
+def test_degradation_rate_interval_is_the_normal_quantile_of_scipy_stats():
+    from scipy.stats import norm
+
+    summary = {"degradation_rate_V_h": -3e-4, "common_slope_se_V_h": 4e-5}
+    for confidence in (0.5, 0.9, 0.95, 0.99):
+        z = float(norm.ppf(0.5 + confidence / 2.0))
+        # exactly the old computation (bytes of lifetime.csv)
+        assert degradation_rate(summary, confidence) == (3e-4, 3e-4 - z * 4e-5, 3e-4 + z * 4e-5)
 
 
 def test_selection_rule_picks_the_most_time_in_band_then_fewer_switches():

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from scipy.stats import norm
+from scipy.special import ndtri
 
 from dmfcflow.strategy.problems import VoltageFn
 from dmfcflow.strategy.types import Strategy
@@ -29,7 +29,9 @@ def degradation_rate(summary: dict, confidence: float) -> tuple[float, float, fl
     """(rate, low, high) in V/h (voltage loss per hour > 0) from degradation_summary.json."""
     rate = abs(float(summary["degradation_rate_V_h"]))
     se = float(summary.get("common_slope_se_V_h") or 0.0)
-    z = float(norm.ppf(0.5 + confidence / 2.0))
+    # the standard normal quantile (scipy.stats.norm.ppf is ndtri; scipy.stats would add
+    # about 0.5 s of imports to the job)
+    z = float(ndtri(0.5 + confidence / 2.0))
     return rate, max(rate - z * se, 0.0), rate + z * se
 
 

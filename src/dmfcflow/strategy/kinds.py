@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from dmfcflow.model.quantities import OPERATING_POINT
 from dmfcflow.strategy.actuators import FLOWS, choose_fixed
 from dmfcflow.strategy.adaptive import solve_adaptive
-from dmfcflow.strategy.efficient import solve_efficiency
 from dmfcflow.strategy.objectives import check_objective
 from dmfcflow.strategy.problems import DecisionBounds, Scenario, StrategyError, VoltageFn
 from dmfcflow.strategy.regular import solve_regular
@@ -90,6 +89,9 @@ def solve_strategy(
                 "deviation for it",
                 objective="efficiency",
             )
+        # the efficiency problem (scipy.optimize polish) only where it is solved
+        from dmfcflow.strategy.efficient import solve_efficiency
+
         fn = efficiency["efficiency_fn"]
         extra = {k: v for k, v in efficiency.items() if k != "efficiency_fn"}
         strategy = solve_efficiency(
