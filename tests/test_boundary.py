@@ -119,3 +119,38 @@ NOT_YET_SWITCHED = (
     "bench_*.py",
     "analysis_mechanism.py",
 )
+
+
+def test_write_csv_writes_the_bytes_of_pandas_float_format(tmp_path):
+    # write_csv formats the float64 columns itself: the same text as pandas' own path
+    import numpy as np
+    import pandas as pd
+
+    from dmfcflow.workflow_support import write_csv
+
+    rng = np.random.default_rng(5)
+    x = rng.normal(0.0, 1.0, 400) * 10.0 ** rng.integers(-320, 300, 400)
+    x[::17] = np.nan
+    x[1:4] = [np.inf, -np.inf, -0.0]
+    frame = pd.DataFrame(
+        {
+            "x": x,
+            "whole": np.arange(400, dtype=float),
+            "n": np.arange(400),
+            "flag": np.arange(400) % 3 == 0,
+            "label": [f"s,{i}" if i % 5 else "" for i in range(400)],
+            "f32": np.linspace(0.0, 1.0, 400, dtype=np.float32),
+            "mixed": [None if i % 4 else 0.1 * i for i in range(400)],
+        }
+    )
+    frame.insert(0, "x_again", frame["x"] * 3.0, allow_duplicates=False)
+    frame.columns = ["x", "x", *frame.columns[2:]]  # duplicate names are positional
+    for f, fmt in ((frame, "%.10g"), (frame, "%.3f"), (frame[["n"]], "%.10g"), (frame[:0], "%g")):
+        write_csv(f, tmp_path / "t.csv", float_format=fmt)
+        expected = f.to_csv(index=False, float_format=fmt, lineterminator="\n")
+        assert (tmp_path / "t.csv").read_text() == expected
+    one = pd.DataFrame({"v": [np.nan, 1.5, np.nan]})  # a lone empty field is quoted
+    write_csv(one, tmp_path / "one.csv")
+    assert (tmp_path / "one.csv").read_text() == one.to_csv(
+        index=False, float_format="%.10g", lineterminator="\n"
+    )
