@@ -10,7 +10,9 @@ each, and prints the median:
 * ``clean``: ``snakemake -c2`` on an empty ``results/``;
 * ``noop``: the same command again (nothing to do);
 * ``edit``: one scenario edited (``tight_band`` V_set 0.30 -> 0.31 in a ``--configfile``
-  overlay), then ``snakemake -c2``; the jobs it ran are counted.
+  overlay), then ``snakemake -c2``; the jobs it ran are counted;
+* ``edit_set_threads``: a second edit (V_set 0.31 -> 0.32), with
+  ``--set-threads strategy_scenario=2`` (its solves on two worker processes).
 
 Beside them it measures references in the same run, so that figures from different
 machines compare as ratios (issue 16): a bare interpreter start with numpy, pandas and
@@ -34,6 +36,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 EDIT = {"scenarios": {"tight_band": {"V_set_V": 0.31}}}
+#: The second edit, timed with the edited scenario's solves on two worker processes
+#: (``--set-threads strategy_scenario=2``, README Performance).
+EDIT_THREADS = {"scenarios": {"tight_band": {"V_set_V": 0.32}}}
 
 
 def copy_repo(dest: Path) -> Path:
@@ -72,13 +77,13 @@ def jobs_run(log: str) -> int:
     return int(done[-1][1]) if done else 0
 
 
-def edited_config(copy: Path) -> Path:
+def edited_config(copy: Path, edit: dict = EDIT, name: str = "bench_edit.yaml") -> Path:
     import yaml
 
     config = yaml.safe_load((copy / "config" / "config.yaml").read_text())
-    for name, values in EDIT["scenarios"].items():
-        config["scenarios"][name].update(values)
-    path = copy / "bench_edit.yaml"
+    for scenario, values in edit["scenarios"].items():
+        config["scenarios"][scenario].update(values)
+    path = copy / name
     path.write_text(yaml.safe_dump(config, sort_keys=False))
     return path
 
@@ -92,12 +97,16 @@ def workflow_round(cores: int) -> dict:
         clean, log_clean = timed(base, copy, env)
         noop, _ = timed(base, copy, env)
         edit, log_edit = timed([*base, "--configfile", str(edited_config(copy))], copy, env)
+        second = edited_config(copy, EDIT_THREADS, "bench_edit_threads.yaml")
+        threads = ["--set-threads", "strategy_scenario=2"]
+        edit_threads, _ = timed([*base, *threads, "--configfile", str(second)], copy, env)
         return {
             "clean_s": clean,
             "clean_jobs": jobs_run(log_clean),
             "noop_s": noop,
             "edit_s": edit,
             "edit_jobs": jobs_run(log_edit),
+            "edit_set_threads_s": edit_threads,
         }
 
 
@@ -148,6 +157,7 @@ def main(argv=None) -> None:
         ("clean `snakemake -c2`", "clean_s", 20.0),
         ("no-op rerun", "noop_s", 1.5),
         ("edit one scenario, rerun", "edit_s", 5.0),
+        ("same, `--set-threads strategy_scenario=2`", "edit_set_threads_s", 5.0),
         ("reference: python + numpy/pandas/scipy", "python_numpy_pandas_scipy_s", None),
         ("reference: import statsmodels.api", "statsmodels_api_s", None),
         ("reference: fit alone (bench_fit.py)", "fit_s", None),

@@ -61,9 +61,11 @@ rule strategy_scenario:
         logfile("strategy/{scenario}/strategies.log"),
     conda:
         "../envs/dmfcflow.yaml"
-    # the solves run on this many worker processes (fewer with fewer --cores); the
-    # results do not depend on it (dmfcflow.parallel)
-    threads: 2
+    # The solves run on this many worker processes; the results do not depend on it
+    # (dmfcflow.parallel). One by default: a clean run keeps both cores busy with other
+    # jobs. After editing one scenario, `--set-threads strategy_scenario=2` halves its
+    # solves (README, Performance).
+    threads: 1
     params:
         kinds=KINDS,
         algorithms=ALGORITHMS,
