@@ -42,14 +42,8 @@ from pathlib import Path
 # rule's threads (1 for the fit rules); so does the benchmark, before numpy loads (set
 # them in the environment to measure otherwise). A 2-thread BLAS on the fit's tall
 # 13,000 x 5 Jacobians costs 4x the CPU, and far more wall time on a loaded machine.
-BLAS_THREAD_VARIABLES = (
-    "OMP_NUM_THREADS",
-    "GOTO_NUM_THREADS",
-    "OPENBLAS_NUM_THREADS",
-    "MKL_NUM_THREADS",
-    "VECLIB_MAXIMUM_THREADS",
-    "NUMEXPR_NUM_THREADS",
-)
+from dmfcflow.parallel import BLAS_THREAD_VARIABLES  # noqa: E402 (imports no numpy)
+
 for _name in BLAS_THREAD_VARIABLES:
     os.environ.setdefault(_name, "1")
 

@@ -26,8 +26,10 @@ from __future__ import annotations
 
 import os
 
+from dmfcflow.parallel import BLAS_THREAD_VARIABLES  # noqa: E402 (imports no numpy)
+
 # one BLAS thread, as Snakemake gives a one-thread job: SLSQP's last digits depend on it
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+for _var in BLAS_THREAD_VARIABLES:
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
