@@ -161,16 +161,22 @@ def test_switch_points_are_the_exact_optimum_of_a_brute_force_search():
     assert 5 <= n_feasible < n  # both kinds of candidates occur
 
 
-def test_shared_polish_moves_a_switch_point_to_the_analytic_optimum():
-    # start from the schedule that switches at 0.03 (first point just holds V(0.03) = 0.24):
-    # mean 0.15 + 0.01 x 0.0075 / 0.04 = 0.1519; the optimum switches at 0.04 (0.155)
+def _polish_switch_at_003():
+    """The grid and polish_schedule of the two-section schedule switching at 0.03."""
     j = SCEN.j_grid(41)
     w = np.ones_like(j)
     first = BOUNDS.xl + np.array([0.35, 1.0, 0.5, 0.5]) * SPAN
     second = BOUNDS.xl + np.array([0.5, 1.0, 0.5, 0.5]) * SPAN
-    pts, idx, vals = polish_schedule(
+    schedule = polish_schedule(
         toy_voltage, toy_efficiency, BOUNDS, j, w, 0.3, 0.2, [first, second], [0, 10, 40]
     )
+    return j, schedule
+
+
+def test_shared_polish_moves_a_switch_point_to_the_analytic_optimum():
+    # start from the schedule that switches at 0.03 (first point just holds V(0.03) = 0.24):
+    # mean 0.15 + 0.01 x 0.0075 / 0.04 = 0.1519; the optimum switches at 0.04 (0.155)
+    j, (pts, idx, vals) = _polish_switch_at_003()
     assert idx == [0, 20, 40] and j[idx[1]] == pytest.approx(0.04)
     assert sum(vals) / 0.04 == pytest.approx(ADAPTIVE_OPTIMUM, rel=1e-4)
 
@@ -188,13 +194,7 @@ def test_shared_polish_polishes_each_section_once(monkeypatch):
         return calls[-1][1]
 
     monkeypatch.setattr(scan, "polish_efficiency", counted)
-    j = SCEN.j_grid(41)
-    w = np.ones_like(j)
-    first = BOUNDS.xl + np.array([0.35, 1.0, 0.5, 0.5]) * SPAN
-    second = BOUNDS.xl + np.array([0.5, 1.0, 0.5, 0.5]) * SPAN
-    pts, idx, _ = polish_schedule(
-        toy_voltage, toy_efficiency, BOUNDS, j, w, 0.3, 0.2, [first, second], [0, 10, 40]
-    )
+    j, (pts, idx, _) = _polish_switch_at_003()
     assert idx == [0, 20, 40]
     keys = [(a[3].tobytes(), a[7].tobytes()) for a, _ in calls]  # section grid, start
     assert len(keys) == len(set(keys))
