@@ -174,16 +174,25 @@ def polish_minimax(problem: RegularProblem, bounds: DecisionBounds, starts, slsq
         return None, np.inf
     F0 = objectives(np.array(U0))
     runs = lockstep_nelder_mead(objectives, U0, np.zeros(4), np.ones(4), **NM_OPTIONS)
+
+    def candidates():
+        for u0, f0, nm in zip(U0, F0, runs, strict=True):
+            yield f0, u0
+            u1 = np.clip(nm.x, 0.0, 1.0)
+            if slsqp:
+                u1 = _slsqp_epigraph(problem, to_x, u1, objective(u1))
+            yield objective(u1), u1
+
+    return _lowest(candidates(), to_x)
+
+
+def _lowest(candidates, to_x):
+    """``(to_x(u), f)`` of the first lowest ``f`` of the ``(f, u)`` candidates (each start,
+    then its polish); ``(None, inf)`` when none is finite."""
     best_x, best_f = None, np.inf
-    for u0, f0, nm in zip(U0, F0, runs, strict=True):
-        if f0 < best_f:
-            best_f, best_x = float(f0), to_x(u0)
-        u1 = np.clip(nm.x, 0.0, 1.0)
-        if slsqp:
-            u1 = _slsqp_epigraph(problem, to_x, u1, objective(u1))
-        f1 = objective(u1)
-        if f1 < best_f:
-            best_f, best_x = f1, to_x(u1)
+    for f, u in candidates:
+        if f < best_f:
+            best_f, best_x = float(f), to_x(u)
     return best_x, best_f
 
 
@@ -473,13 +482,9 @@ def polish_sections(
         if abandoned[p]:
             out.append(None)
             continue
-        best_x, best_f = None, np.inf
-        for r in np.flatnonzero(section == p):
-            if F0[r] < best_f:
-                best_f, best_x = float(F0[r]), to_x(U0[r])
-            if F1[r] < best_f:
-                best_f, best_x = float(F1[r]), to_x(np.clip(results[r].x, 0.0, 1.0))
-        out.append((best_x, best_f))
+        starts = np.flatnonzero(section == p)
+        pairs = [[(F0[r], U0[r]), (F1[r], np.clip(results[r].x, 0.0, 1.0))] for r in starts]
+        out.append(_lowest((pair for both in pairs for pair in both), to_x))
     return out
 
 
