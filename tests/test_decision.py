@@ -758,3 +758,98 @@ def test_a_scenario_s_band_facts_from_its_own_files_are_band_json_s(tmp_path):
     card = _card(_table(REGULAR, _row("adaptive_GA")), reach=_reach(0.9), band=own)
     assert card["band"]["coverage"]["verified"] is True
     assert card["band"]["warnings"] == ["toy: toy warns"]
+
+
+# --- the margin's price in adjustments ---------------------------------------------------
+
+
+def _brute_cover(voltage_fn, j, lo_V, hi_V, n=13) -> int | None:
+    """Sections of the greedy cover on a full n-per-axis grid of the decision box (each
+    section as long as any grid point keeps V in [lo_V, hi_V]); None where it fails."""
+    axes = [np.linspace(a, b, n) for a, b in BOUNDS]
+    X = np.array(np.meshgrid(*axes, indexing="ij")).reshape(4, -1).T
+    V = voltage_fn(X, j)
+    ok = (V >= lo_V) & (V <= hi_V)
+    i, sections = 0, 0
+    while i < j.size - 1:
+        run = np.cumprod(ok[:, i:], axis=1).sum(axis=1)  # in-band run of each point from i
+        if run.max() < 2:
+            return None
+        i, sections = i + int(run.max()) - 1, sections + 1
+    return sections
+
+
+@pytest.mark.parametrize("low_mV, high_mV", [(0.0, 0.0), (20.0, 10.0), (30.0, 5.0)])
+def test_the_margin_cost_is_the_fewest_sections_that_keep_the_margin(low_mV, high_mV):
+    """The engine's cover with the narrowed band against a brute-force greedy cover of a
+    fine grid of the toy's box: never more sections (the engine polishes off its grid),
+    at most one fewer; each returned section's point keeps the margin over its span."""
+    from dmfcflow.decision.margin_cost import margin_cost
+    from dmfcflow.strategy.requirements import DecisionBounds
+
+    box = DecisionBounds.from_mapping(
+        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
+    )
+    j = np.linspace(0.02, 0.06, 41)
+    cost = margin_cost(toy_voltage, box, 0.30, 15.0, j, low_mV, high_mV, 7)
+    lo, hi = 0.30 * 0.85 + 1e-3 * low_mV, 0.30 * 1.15 - 1e-3 * high_mV
+    brute = _brute_cover(toy_voltage, j, lo, hi)
+    assert brute is not None and cost["adjustments"] is not None
+    assert brute - 1 <= cost["adjustments"] + 1 <= brute
+    assert len(cost["sections"]) == cost["adjustments"] + 1 == len(cost["points"])
+    assert cost["sections"][0][0] == 0.02 and cost["sections"][-1][1] == 0.06
+    for (a, b), point in zip(cost["sections"], cost["points"], strict=True):
+        jj = j[(j >= a - 1e-12) & (j <= b + 1e-12)]
+        V = toy_voltage(np.array([[point[k] for k in OPERATING_POINT]]), jj)[0]
+        assert V.min() >= lo - 1e-4 and V.max() <= hi + 1e-4  # rounded points: 0.1 mV
+    assert cost["sentence"].startswith(f"the margin costs {cost['adjustments']} adjustment(s)")
+    # a wider margin never costs fewer adjustments
+    if low_mV:
+        assert (
+            cost["adjustments"]
+            >= margin_cost(toy_voltage, box, 0.30, 15.0, j, 0.0, 0.0, 7)["adjustments"]
+        )
+
+
+def test_a_margin_wider_than_the_band_or_beyond_reach_costs_no_finite_number():
+    from dmfcflow.decision.margin_cost import margin_cost
+    from dmfcflow.strategy.requirements import DecisionBounds
+
+    box = DecisionBounds.from_mapping(
+        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
+    )
+    j = np.linspace(0.02, 0.06, 41)
+    wide = margin_cost(toy_voltage, box, 0.30, 15.0, j, 50.0, 45.0, 5)
+    assert wide["adjustments"] is None and "wider than the band" in wide["sentence"]
+    # at 0.9 x the toy the lower edge + 20 mV is out of reach at the top of the range
+    weak = margin_cost(lambda X, jj: 0.9 * toy_voltage(X, jj), box, 0.30, 15.0, j, 20.0, 0.0, 5)
+    assert weak["adjustments"] is None and weak["held_to_A_cm2"] < 0.06
+    assert weak["sentence"].startswith("no number of adjustments keeps the margin")
+    top = 0.9 * analytic_v_max(j) >= 0.30 * 0.85 + 0.020
+    assert weak["held_to_A_cm2"] == pytest.approx(j[top].max(), abs=1e-3)
+
+
+def test_a_margin_verdict_names_what_the_margin_costs():
+    from dmfcflow.decision.margin_cost import margin_cost
+    from dmfcflow.strategy.requirements import DecisionBounds
+
+    box = DecisionBounds.from_mapping(
+        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
+    )
+    table = _table(
+        REGULAR, _row("adaptive_nominal_GA", headroom_low_mV=12.0, headroom_high_mV=25.0)
+    )
+    m = RULE.margin
+    cost = margin_cost(
+        toy_voltage, box, 0.30, 15.0, np.linspace(0.02, 0.06, 41), m.low_mV, m.high_mV, 7
+    )
+    card = decision_card(
+        SCENARIO, table, RULE, PROFILES, "bench", _files(table), _reach(1.0), None, cost=cost
+    )
+    jsonschema.validate(json.loads(json.dumps(card)), _schema())
+    k = cost["adjustments"]
+    assert card["verdict"]["cause"] == "margin" and k is not None
+    assert f"the margin costs {k} adjustment(s) on the identified model" in card["reason"]
+    assert "(adaptive_nominal_GA makes 2)" in card["verdict"]["sentence"]  # _row default
+    assert card["margin_cost"]["adjustments"] == k
+    assert "margin on the model" in card_markdown(card)

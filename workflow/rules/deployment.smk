@@ -135,6 +135,8 @@ rule decision:
         degradation=DEGRADATION_SUMMARY,
         # the cross-validation residuals: the uncertainty where nothing else measures it
         residuals=FIT_RESIDUALS,
+        # the model the margin's price in adjustments is counted on (decision/margin_cost.py)
+        coefficients=ACTIVE_COEFFICIENTS,
     output:
         decision=DECISION,
         table=f"{DYNAMICS_DIR}/deployment.csv",
@@ -150,6 +152,9 @@ rule decision:
         profile=lambda w: scenario_profile(w.scenario),
         selection=config["deployment"]["selection"],
         decision={k: v for k, v in config["decision"].items() if k != "feedback"},
+        bounds=STRATEGY_BOUNDS,
+        j_grid_points=config["optimisation"]["j_grid_points"],
+        grid_points=config["optimisation"]["reference_grid_points"],
         # the files the card names, under results_dir as configured (a host workflow's
         # module prefix is not part of them: summary.json is the same with or without)
         names=lambda w: {

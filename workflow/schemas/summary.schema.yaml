@@ -103,6 +103,22 @@ definitions:
             items: {type: object, required: [requirement, value, unit, sentence]}
       band: {type: object, required: [available]}
       reach: {type: object, required: [available, sentence]}
+      margin_cost:
+        description: >-
+          The margin's price in adjustments: the fewest sections that keep the rule's
+          margin inside the band on the identified model (decision/margin_cost.py);
+          null where no model was given.
+        oneOf:
+          - {type: "null"}
+          - type: object
+            required: [adjustments, sections, points, held_to_A_cm2, "on", sentence]
+            properties:
+              adjustments: {type: [integer, "null"], minimum: 0}
+              sections: {type: array, items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}}
+              points: {type: array, items: {type: object}}
+              held_to_A_cm2: {$ref: "#/definitions/nullable_number"}
+              "on": {type: string}
+              sentence: {type: string}
       skipped: {type: array, items: {type: string}}
       rule: {type: object, required: [profile, metric, goal, transient_limit_pct, margin, statement]}
       candidates:

@@ -32,6 +32,12 @@ def main(snakemake):
         reach=inp.get("reach"),
         residuals=inp.residuals,
         names=p.names,
+        model={
+            "coefficients": inp.coefficients,
+            "bounds": p.bounds,
+            "j_grid_points": p.j_grid_points,
+            "grid_points": p.grid_points,
+        },
         confidence=p.confidence,
         profiles=p.profiles,
         profile=p.profile,

@@ -200,10 +200,13 @@ def decision_card(
     reach: pd.DataFrame | None = None,
     band: Mapping | None = None,
     skipped: list[str] | None = None,
+    cost: Mapping | None = None,
 ) -> dict:
     """The decision card (module docstring). ``files``: label -> (strategy file,
     schedule file) of every candidate; ``reach`` the reach table (None: not computed);
-    ``band`` the band facts (None: absent); ``skipped``: sentences of what did not run."""
+    ``band`` the band facts (None: absent); ``skipped``: sentences of what did not run;
+    ``cost`` the margin's price in adjustments on the model
+    (:func:`dmfcflow.decision.margin_cost.margin_cost`; None: not computed)."""
     checked = qualify(table, rule) if len(table) else table.assign(qualifies=[], why_not=[])
     ranked = rank(checked, rule) if len(checked) else checked
     margin = rule.margin
@@ -284,7 +287,7 @@ def decision_card(
         card["nearest_feasible"] = None
         card["closest"] = None
     else:
-        cause, sentence = verdict_cause(checked, rule, reach_text, band, reach is not None)
+        cause, sentence = verdict_cause(checked, rule, reach_text, band, reach is not None, cost)
         near = closest(checked)
         card["recommended"] = None
         card["verdict"] = {"feasible": False, "cause": cause, "sentence": sentence}
@@ -331,6 +334,7 @@ def decision_card(
         else ("recommended" if card["recommended"] else "closest") + f": {_label(subject)}"
     )
     card["price_of_margin"] = _price_of_margin(checked, subject)
+    card["margin_cost"] = None if cost is None else dict(cost)
     card["feedback_baseline"] = _feedback(checked, rule, profiles)
     card["skipped"] = skipped
     return card
@@ -512,6 +516,13 @@ def card_markdown(card: Mapping) -> str:
         )
     if card.get("price_of_margin"):
         lines.append(f"- **price of the margin**: {_e(card['price_of_margin'])}")
+    if card.get("margin_cost"):
+        c = card["margin_cost"]
+        spans = ", ".join(f"{a:g}–{b:g}" for a, b in c["sections"])
+        lines.append(
+            f"- **margin on the model**: {_e(c['sentence'])}"
+            + (f" (sections over j = {spans} A/cm²)" if spans else "")
+        )
     fb = card.get("feedback_baseline")
     if fb:
         state = "qualifies" if fb["qualifies"] else f"does not qualify ({_e(fb['why_not'])})"

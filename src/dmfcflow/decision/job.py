@@ -15,11 +15,13 @@ import pandas as pd
 from dmfcflow.analysis.deployment import deployment_table, simulated_settling, steady_from_curves
 from dmfcflow.data.readers import read_csv
 from dmfcflow.decision.card import decision_card
+from dmfcflow.decision.margin_cost import margin_cost
 from dmfcflow.decision.reach import read_reach
 from dmfcflow.decision.rule import Rule, margin_from
 from dmfcflow.paper import paper
 from dmfcflow.strategy.deployment_job import FEEDBACK_LABEL
-from dmfcflow.strategy.problems import Scenario
+from dmfcflow.strategy.io import load_coefficients, scenario_and_bounds
+from dmfcflow.strategy.problems import Scenario, model_voltage_fn
 from dmfcflow.strategy.types import Strategy
 from dmfcflow.workflow_support import write_csv, write_json
 
@@ -65,6 +67,7 @@ def write_decision(
     residuals: str | None = None,
     confidence: float = 0.95,
     names: Mapping[str, Sequence[str | None]] | None = None,
+    model: Mapping | None = None,
     profile: str,
     selection: Mapping,
     decision: Mapping,
@@ -79,7 +82,10 @@ def write_decision(
     (replan_interval_h, transient_limit_pct, uncertainty_mV); ``residuals`` the fit's
     residuals (the cross-validation fallback of the uncertainty, at ``confidence``);
     ``names`` label -> (strategy file, schedule file) as the card names them (the paths
-    under config results_dir, without a module prefix; default the input paths)."""
+    under config results_dir, without a module prefix; default the input paths);
+    ``model``: ``coefficients`` (path), ``bounds`` (config bounds), ``j_grid_points`` and
+    ``grid_points`` of the engine, for the margin's price in adjustments on the model
+    (None: not computed, and the card says so)."""
 
     sc = Scenario.from_mapping(name, scenario)
     results = [Strategy.from_json(f) for f in strategies]
@@ -129,6 +135,23 @@ def write_decision(
     if names:  # the files as the config names them (a host workflow's prefix left out)
         files.update({label: tuple(pair) for label, pair in names.items()})
     notes = list(skipped)
+    cost = None
+    if model is None:
+        notes.append(
+            "margin cost: no model given, the margin's price in adjustments is not computed"
+        )
+    else:
+        _, box = scenario_and_bounds(name, scenario, model["bounds"])
+        cost = margin_cost(
+            model_voltage_fn(load_coefficients(model["coefficients"])),
+            box,
+            sc.V_set_V,
+            sc.band_pct,
+            sc.j_grid(int(model["j_grid_points"])),
+            margin.low_mV,
+            margin.high_mV,
+            int(model["grid_points"]),
+        )
     if fb_doc and "skipped" in fb_doc:
         notes.append(f"feedback baseline: {fb_doc['skipped']}")
     card = decision_card(
@@ -141,6 +164,7 @@ def write_decision(
         reach=read_reach(reach) if reach else None,
         band=band_doc,
         skipped=notes,
+        cost=cost,
     )
     claim = paper()["response"]
     card["paper_response"] = {

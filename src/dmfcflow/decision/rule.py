@@ -25,7 +25,9 @@ the larger margin. Where none qualifies the verdict is ``recommended: null`` wit
 * ``actuators``: some strategy holds the band with margin in steady state, but none
   within the transient limit on the load profile (the actuators cannot follow);
 * ``margin``: the band can be held (reach) but no solved strategy keeps the margin on
-  the plant: the margin costs adjustments (or a better solve) that no strategy has.
+  the plant: the margin costs k adjustments (the fewest that keep it on the identified
+  model, :func:`dmfcflow.decision.margin_cost.margin_cost`) or a better solve that no
+  strategy has.
 """
 
 from __future__ import annotations
@@ -264,11 +266,14 @@ def verdict_cause(
     reach_text: str | None,
     band: Mapping | None,
     reach_known: bool = True,
+    cost: Mapping | None = None,
 ) -> tuple[str, str]:
     """(cause, sentence) of a verdict without a qualifying strategy (module docstring).
 
     ``reach_known`` False (no reach table): the sentences do not claim that some
-    schedule could hold the band, and say that it is not known."""
+    schedule could hold the band, and say that it is not known. ``cost``: the margin's
+    price in adjustments (:func:`~dmfcflow.decision.margin_cost.margin_cost`; None: not
+    computed), named by a ``margin`` verdict."""
     if band is not None and band.get("identification_ok") is False:
         notes = "; ".join(band.get("warnings") or [])
         return "identification", "the data do not identify the model" + (
@@ -298,11 +303,7 @@ def verdict_cause(
     held = checked[checked["covers"] & checked["holds_band"]]
     if len(held):
         r = held.sort_values(["margin_mV"], ascending=False, kind="mergesort").iloc[0]
-        cost = (
-            "; the margin costs adjustments this solve did not make"
-            if reach_known
-            else f"; {held_by_reach}"
-        )
+        cost = f"; {held_by_reach}" if not reach_known else _cost_text(cost, r)
         return "margin", (
             f"no strategy keeps the margin on the {r.plant}: the best, "
             f"{r.strategy}_{r.algorithm}, keeps {r.headroom_low_mV:.1f} mV to the lower and "
@@ -315,10 +316,21 @@ def verdict_cause(
         n = int(nominal["n_adjustments"].min())
         return "margin", (
             f"{held_by_reach}; nominally {n} adjustment(s) hold it, but the robust solves "
-            "cannot cover the range with the uncertainty (status infeasible_at_confidence): "
-            "the margin costs more adjustments than they found"
+            "cannot cover the range with the uncertainty (status infeasible_at_confidence)"
+            + _cost_text(cost, None)
         )
     return "margin", (
-        f"{held_by_reach}; no solved strategy holds it on the plant over the whole range: "
-        "the margin the plant needs costs adjustments no strategy has"
+        f"{held_by_reach}; no solved strategy holds it on the plant over the whole range"
+        + _cost_text(cost, None)
     )
+
+
+def _cost_text(cost: Mapping | None, subject) -> str:
+    """The margin's price as the tail of a ``margin`` sentence (``subject``: the
+    strategy the sentence is about, whose adjustments are set beside it)."""
+    if cost is None:
+        return "; the margin costs adjustments this solve did not make"
+    text = f"; {cost['sentence']}"
+    if subject is not None and cost.get("adjustments") is not None:
+        text += f" ({subject.strategy}_{subject.algorithm} makes {int(subject.n_adjustments)})"
+    return text

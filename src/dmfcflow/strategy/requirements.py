@@ -107,6 +107,32 @@ class BandRequirement(Requirement):
         return self.V_set_V * (1 - self.band) * ones, self.V_set_V * (1 + self.band) * ones
 
 
+@dataclass(frozen=True)
+class MarginBandRequirement(BandRequirement):
+    """The band of :class:`BandRequirement` with room kept inside it: ``low_V`` (V) above
+    its lower edge, ``high_V`` (V) below its upper one (the decision's margin,
+    :class:`dmfcflow.decision.rule.Margin`). Violation: how far V lies outside the
+    narrowed band, as a fraction of V_set."""
+
+    low_V: float = 0.0
+    high_V: float = 0.0
+    type_name = "band_with_margin"
+
+    def violation(self, V, j):
+        lo, hi = self.edges_V(j)
+        V = np.asarray(V, dtype=float)
+        return np.maximum(lo - V, V - hi) / self.V_set_V
+
+    def edges_V(self, j):
+        lo, hi = super().edges_V(j)
+        return lo + self.low_V, hi - self.high_V
+
+    @property
+    def empty(self) -> bool:
+        """True where the margins leave nothing of the band."""
+        return 2 * self.V_set_V * self.band <= self.low_V + self.high_V
+
+
 #: Requirement types by name: ``{name: factory(scenario fields mapping) -> Requirement}``.
 REQUIREMENT_TYPES: dict[str, Callable[[Mapping], Requirement]] = {}
 
