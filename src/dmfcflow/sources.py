@@ -117,17 +117,22 @@ def _closure(path: Path) -> frozenset[Path]:
     return frozenset(seen)
 
 
+# The module-level assignment ``PACKAGE_DATA = (...)`` (a tuple of string literals, on
+# one or more lines): only that statement is parsed, not the whole module.
+_PACKAGE_DATA = re.compile(r"^PACKAGE_DATA[ \t]*(?::[^=\n]*)?=[ \t]*\([^)]*\)", re.MULTILINE)
+
+
 @cache
 def _package_data(path: Path) -> frozenset[Path]:
     """The package data files module ``path`` reads, as it declares them in a module-level
     ``PACKAGE_DATA = ("paper/yang2019.yaml", ...)`` (paths inside the package; read with
     :mod:`ast`, nothing is imported): a job that runs the module reads them too."""
-    for node in ast.parse(path.read_text(), str(path)).body:
-        targets = [t.id for t in getattr(node, "targets", []) if isinstance(t, ast.Name)]
-        if "PACKAGE_DATA" in targets:
-            names = ast.literal_eval(node.value)
-            return frozenset(package_root().joinpath(*name.split("/")) for name in names)
-    return frozenset()
+    match = _PACKAGE_DATA.search(path.read_text())
+    if match is None:
+        return frozenset()
+    node = ast.parse(match.group(0)).body[0]
+    names = ast.literal_eval(node.value)
+    return frozenset(package_root().joinpath(*name.split("/")) for name in names)
 
 
 def package_sources(script: str | Path) -> list[str]:

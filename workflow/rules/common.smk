@@ -325,8 +325,9 @@ def bench_truth_file(wildcards):
 
 # Report-notebook parameters whose input is absent when its stage is skipped; they are
 # passed as "" (never left at the notebook's default path, which may hold old results).
-# One list for the rules and `dmfcflow report` (dmfcflow.report.render).
-from dmfcflow.report.render import OPTIONAL_REPORT_INPUTS
+# One list for the rules and `dmfcflow report` (dmfcflow.report.report_inputs: no
+# papermill or nbconvert import at parse time).
+from dmfcflow.report.report_inputs import OPTIONAL_REPORT_INPUTS
 
 
 def papermill_parameters(wildcards, input):

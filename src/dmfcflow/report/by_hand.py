@@ -5,7 +5,7 @@ The notebook's parameters cell holds the workflow's paths for ``paper_baseline``
 ``results/`` (tests/test_notebooks.py keeps them equal to the rule's inputs); the paths
 of another scenario and results folder are those with the scenario's name and the folder
 put in. A file of a stage the data did not allow is passed as "" (as the rule does,
-:data:`dmfcflow.report.render.OPTIONAL_REPORT_INPUTS`); any other missing file is an
+:data:`dmfcflow.report.report_inputs.OPTIONAL_REPORT_INPUTS`); any other missing file is an
 error naming it. The load-cycle figure is the scenario's own profile's
 (``load_profile`` in the decision card).
 """
@@ -19,7 +19,8 @@ from pathlib import Path, PurePosixPath
 import nbformat
 
 from dmfcflow.errors import DmfcflowError
-from dmfcflow.report.render import OPTIONAL_REPORT_INPUTS, render_report
+from dmfcflow.report.render import render_report
+from dmfcflow.report.report_inputs import OPTIONAL_REPORT_INPUTS
 
 DEFAULT_SCENARIO = "paper_baseline"
 DEFAULT_RESULTS = "results"

@@ -21,29 +21,6 @@ import dmfcflow
 #: Folder holding the ``dmfcflow`` package this process imported (the kernel's path).
 PACKAGE_PARENT = str(Path(dmfcflow.__file__).resolve().parents[1])
 
-#: Report-notebook parameters whose input is absent when its stage is skipped: passed as
-#: "" (never left at the notebook's default path, which may hold old results). Used by
-#: the report rules (common.smk papermill_parameters) and `dmfcflow report`.
-OPTIONAL_REPORT_INPUTS: dict[str, tuple[str, ...]] = {
-    "scenario.ipynb": (
-        "efficiency_figure",
-        "mechanism",
-        "mechanism_figure",
-        "profiles_figure",
-    ),
-    "campaign.ipynb": (
-        "degradation_fit",
-        "degradation_figure",
-        "validation_figure",
-        "response_table",
-        "anova",
-        "design",
-        "main_effects_figure",
-        "step_response",
-        "step_response_figure",
-    ),
-}
-
 
 def kernel_environment(environ=None) -> dict[str, str]:
     """``environ`` (default: this process's) with :data:`PACKAGE_PARENT` first on
