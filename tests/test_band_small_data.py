@@ -1,7 +1,7 @@
 """Small data sets through the band's stage (issue 23, guard rails). Fast tier.
 
-Two held-out cases, built here from the virtual bench (small and local; the own-data
-work keeps its own lab-data tier):
+Two held-out cases, built here from the default virtual bench (bench_v3; small and local:
+the own-data work keeps its own lab-data tier):
 
 * a lab's 12-run polarization-only set: 12 design runs, no hfr.csv, no j = 0 point;
 * 4 runs of measured-like curves: 4 operating points, 3 mV noise
@@ -9,9 +9,12 @@ work keeps its own lab-data tier):
 
 Each must run through the fit, the refits and the scenario band to a band or to the
 margin with its reason stated, never to an anonymous failure; the robust solve on
-whatever band results gives a strategy whose message names the band. The bootstrap this
-replaces gave coefficients up to 3.9e26 and a band of +191/-203 % of V_set on the first,
-and stopped the workflow on the second.
+whatever band results gives a strategy that records the band. The bootstrap this
+replaced gave coefficients up to 3.9e26 and a band of +191/-203 % of V_set on the first,
+and stopped the workflow on the second. On bench_v3 the first stopped in the fit's own
+cross-validation (ConvergenceError: a fold without 3 of its operating points runs every
+start past fit.max_nfev along the flat mu-nu valley); the fit now returns such a fold's
+best stalled point with the reason (docs/uncertainty.md, "Small data").
 """
 
 from __future__ import annotations
@@ -22,12 +25,15 @@ import numpy as np
 import pandas as pd
 import pytest
 from test_band import BOUNDS, REQ, ROB
+from test_decision import PROFILES, RULE, SCENARIO, _files, _reach, _row, _schema, _table
 
 from dmfcflow.bench.campaign_tables import DESIGN_RUNS
 from dmfcflow.bench.channel import solve
 from dmfcflow.bench.parameters import load_bench_parameters
+from dmfcflow.decision.card import decision_card
 from dmfcflow.identification import band
 from dmfcflow.identification.band_modes import band_summary, refit_stage, scenario_band
+from dmfcflow.identification.coverage import band_coverage, plant_voltages, window_sample
 from dmfcflow.identification.pipeline import identify
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.strategy.problems import DecisionBounds, model_voltage_fn
@@ -46,17 +52,10 @@ ROBUSTNESS = ROB | {
 PUBLISHED = load_parameter_set("yang_printed")
 
 
-# The polarization-only case was built on the bench_v2 plant; on the default bench_v3 its
-# 12 runs stop in the closed-circuit fit itself (ConvergenceError: every start exceeds
-# max_nfev = 400, and 1000, along a flat valley), before the band this file tests.
-POLARIZATION_ONLY_SET = "bench_v2"
-
-
-def bench_runs(points, j_step, noise_V, seed, ocv, bench_set=None):
-    """Compensated-table rows of bench curves at ``points`` (T, C_M, F_M, F_A), from
-    j_step (or 0) in steps of j_step up to 0.05 V, with Gaussian noise (``bench_set``:
-    the bench parameter set, None = the default)."""
-    bench = load_bench_parameters(bench_set)
+def bench_runs(points, j_step, noise_V, seed, ocv):
+    """Compensated-table rows of the default bench's curves at ``points`` (T, C_M, F_M,
+    F_A), from j_step (or 0) in steps of j_step up to 0.05 V, with Gaussian noise."""
+    bench = load_bench_parameters(None)
     rng = np.random.default_rng(seed)
     rows = []
     for i, x in enumerate(points):
@@ -133,9 +132,7 @@ MEASURED_LIKE = [
 def run_case(name):
     """One held-out case through the band's stage (computed once per process)."""
     if name == "polarization_only_12":
-        comp = bench_runs(
-            POLARIZATION_ONLY, 0.005, 0.002, seed=1, ocv=False, bench_set=POLARIZATION_ONLY_SET
-        )
+        comp = bench_runs(POLARIZATION_ONLY, 0.005, 0.002, seed=1, ocv=False)
         return through_the_band(comp, cv_folds=4)
     comp = bench_runs(MEASURED_LIKE, 0.0025, 0.003, seed=2, ocv=True)
     return through_the_band(comp, cv_folds=2)
@@ -195,3 +192,76 @@ def test_robust_solve_on_the_resulting_band_names_it(case):
     assert out.robust_details["identification_ok"] == verdict["identification_ok"]
     if doc["mode_used"] == "margin":
         assert out.robust_details["margin_V"] == pytest.approx(doc["margin_V"])
+
+
+def test_the_polarization_only_set_fits_and_states_what_it_does_not_pin_down():
+    result, ensemble, table, verdict, doc = run_case("polarization_only_12")
+    summary = result.summary
+    # the full fit converges, with the limiting current's activation temperature on
+    # its bound: no curve approaches the limiting current at two temperatures
+    assert summary["parameters_on_bound"] == ["k16"]
+    assert "fallbacks" not in summary or "closed_circuit" not in summary["fallbacks"]
+    # one 4-fold CV fold (3 of the 12 points held out) stalls along the mu-nu valley:
+    # its best point predicts, and the reason is stated, not raised
+    cv = summary["cross_validation"]
+    assert cv["failed_folds"] == [] and len(cv["unconverged_folds"]) == 1
+    message = cv["unconverged_folds"][0]["message"]
+    assert "flat along mu and nu" in message and "do not identify these parameters" in message
+    assert any(w.startswith("cross-validation: in 1 of 4 folds") for w in summary["warnings"])
+    assert np.isfinite(cv["rmse_V"])
+    # the band's own leave-one-point-out refits converge and predict within 2x the fit
+    ident = verdict["identification"]
+    assert verdict["identification_ok"] and verdict["calibration_possible"]
+    assert ident["n_bad_folds"] == 0 and ident["parameters_on_bound"] == ["k16"]
+    assert ident["out_of_fold_rmse_V"] < 2.0 * ident["training_rmse_V"]
+    # ... so the band is calibrated, and the verdict says what the fit leaves open
+    assert doc["mode_used"] == "calibrated" and doc["fallback_reason"] is None
+    assert any("leaves k16 on its bound" in w for w in verdict["warnings"])
+    assert any("stalled unconverged" in w for w in verdict["warnings"])
+    summary_doc = band_summary(verdict, {"paper_baseline": doc}, None, 0.05)
+    assert summary_doc["identification_ok"] and summary_doc["mode_used"] == "calibrated"
+    assert any("leaves k16 on its bound" in w for w in summary_doc["warnings"])
+
+
+def test_the_polarization_only_band_covers_the_bench_in_its_window():
+    """The calibrated band of 12 runs, against the noise-free bench that made them: the
+    calibration holds where the fit cannot pin k16 (pytest -s prints the numbers)."""
+    result, ensemble, table, verdict, doc = run_case("polarization_only_12")
+    fitted, members = band.ensemble_sets(ensemble)
+    unc = uncertainty_of(doc, fitted, members)
+    window = band.OperatingWindow(
+        REQ["V_set_V"], REQ["band_pct"], REQ["j_min_A_cm2"], REQ["j_max_A_cm2"], 2.0
+    )
+    X, j = window_sample(BOUNDS, window, 300, 9, seed=20230)
+    V = plant_voltages(load_bench_parameters(None), X, j)
+    c = band_coverage(unc, fitted, X, j, V, window, ROBUSTNESS["confidence"])
+    print(c)
+    assert c["n_points"] > 1000
+    assert 0.90 <= c["coverage"] <= 0.995
+    assert c["mean_half_width_mV"] <= 1.3 * c["true_error_quantile_mV"]
+
+
+def _card_of(case_name, plant):
+    """The decision card of a strategy that holds its band with room on ``plant``,
+    under the band facts of a case."""
+    result, ensemble, table, verdict, doc = run_case(case_name)
+    facts = band_summary(verdict, {SCENARIO.name: doc}, None, 0.05)
+    rows = _table(_row("adaptive_GA", plant=plant))
+    return decision_card(SCENARIO, rows, RULE, PROFILES, plant, _files(rows), _reach(1.0), facts)
+
+
+def test_the_card_on_a_model_that_is_not_identified_says_so():
+    import jsonschema
+
+    card = _card_of("measured_like_4", "model-based")
+    jsonschema.validate(card, _schema())
+    # with the unidentified model as its own plant, holding the band proves nothing
+    assert card["recommended"] is None
+    assert card["verdict"]["cause"] == "identification"
+    assert card["verdict"]["sentence"].startswith("the data do not identify the model")
+    assert card["band"]["identification_ok"] is False
+    assert card["band"]["label"] == "engineering margin"
+    # a check on an independent plant (the bench) still stands on its own evidence,
+    # and an identified model is its own plant as before
+    assert _card_of("measured_like_4", "bench")["recommended"]["label"] == "adaptive_GA"
+    assert _card_of("polarization_only_12", "model-based")["verdict"]["cause"] is None

@@ -248,7 +248,10 @@ def decision_card(
         "reach": reach_info,
         "candidates": [_candidate(r, rule, profiles) for _, r in checked.iterrows()],
     }
-    if len(ranked):
+    # an unidentified model checked on itself (plant model-based) proves nothing: the
+    # verdict is identification, whatever the model-based check says
+    unproven = plant == "model-based" and (band or {}).get("identification_ok") is False
+    if len(ranked) and not unproven:
         best = ranked.iloc[0]
         label = _label(best)
         strategy_file, schedule_file = files.get(label, (None, None))

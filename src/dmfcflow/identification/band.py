@@ -6,8 +6,8 @@
    degradation repeats, share a fold). Every fold is refitted from two starts, the full
    fit's optimum and the published set (plus ``n_starts`` seeded random ones), with the
    factors held that the full fit holds; the best valid start wins. A fold whose refit
-   fails, or whose coefficients grow by more than ``max_decades`` beyond both the fit's
-   and the published magnitude, is left out and reported.
+   fails or does not converge, or whose coefficients grow by more than ``max_decades``
+   beyond both the fit's and the published magnitude, is left out and reported.
 2. **Out-of-sample residuals** (:func:`calibration_table`): every training point
    predicted by the fold model that never saw its operating point, and every point of
    the validation and other never-fitted runs by the full fit (``residual_V`` = model -
@@ -209,6 +209,10 @@ def cross_fit(
         record = {"fold": i, "runs": [str(r) for r in held], "n_points": int(test.sum())}
         if isinstance(fit, Exception):
             records.append(record | {"status": "failed", "message": str(fit)})
+            continue
+        if not fit.closed.converged:  # stalled in a flat valley: not a member either
+            message = fit.stages["closed_circuit"].info["fallback"]
+            records.append(record | {"status": "not converged", "message": message})
             continue
         decades, name = coefficient_growth(fit.params, fitted, published)
         record |= {"growth_decades": decades, "growth_coefficient": name}

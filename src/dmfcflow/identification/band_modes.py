@@ -67,6 +67,26 @@ def refit_verdict(
     if rank is not None and n_par is not None and rank < n_par:
         identification_ok = False
         not_ident.append(f"the closed-circuit stage has rank {rank} of {n_par} fitted parameters")
+    unconverged = (fit_summary.get("fallbacks") or {}).get("closed_circuit")
+    if unconverged:  # the fit itself stalled in a flat valley (identification.varpro)
+        identification_ok = False
+        not_ident.append(f"the closed-circuit fit: {unconverged}")
+    on_bound = list(fit_summary.get("parameters_on_bound") or [])
+    ident["parameters_on_bound"] = on_bound
+    if on_bound:  # not silent: the band is measured, the parameters are not pinned
+        warnings.append(
+            f"the fit leaves {', '.join(on_bound)} on its bound (the data do not pin "
+            f"{'it' if len(on_bound) == 1 else 'them'} down); a calibrated band measures "
+            "the out-of-sample error of the model as fitted, which includes that"
+        )
+    cv = fit_summary.get("cross_validation") or {}
+    for kind, what in (("failed_folds", "failed"), ("unconverged_folds", "stalled unconverged")):
+        if cv.get(kind):
+            warnings.append(
+                f"{len(cv[kind])} of {cv['folds']} cross-validation folds of the fit {what} "
+                "(fit_summary.json cross_validation): without their operating points the "
+                "data pin the model down less"
+            )
     if not_identified:
         not_ident.append(not_identified)
     elif skipped:

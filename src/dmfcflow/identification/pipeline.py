@@ -138,17 +138,22 @@ def skipped_cv() -> dict:
         "rmse_V": float("nan"),
         "n_nonfinite_predictions": 0,
         "n_starts_per_fold": 0,
+        "failed_folds": [],
+        "unconverged_folds": [],
     }
 
 
 def identifiability(fit: FitResult) -> dict:
-    """Per stage its rank and parameter count, the constant factors held, and the
-    fallbacks used (``fallbacks`` only when one is; docs/data_contract.md)."""
+    """Per stage its rank and parameter count, the constant factors held, the nonlinear
+    parameters on a bound, and the fallbacks used (``fallbacks`` only when one is, e.g. a
+    closed circuit that stalled unconverged; docs/data_contract.md)."""
     ranks = {
         name: {"rank": s.info.get("rank"), "n_parameters": s.info.get("n_parameters")}
         for name, s in fit.stages.items()
     }
     out = {"stage_ranks": ranks, "constant_factors": list(fit.info.get("constant_factors", []))}
+    # nonlinear closed-circuit parameters the fit left on a bound (the data do not pin them)
+    out["parameters_on_bound"] = list(fit.stages["closed_circuit"].info.get("on_bound", []))
     fallbacks = {n: s.info["fallback"] for n, s in fit.stages.items() if "fallback" in s.info}
     if fallbacks:
         out["fallbacks"] = fallbacks
@@ -162,6 +167,16 @@ def _warnings(fit: FitResult, n_nan: dict[str, int], cv: dict) -> list[str]:
             warnings.append(
                 f"{count} {role} point(s) lie at/after the fitted model's limiting current "
                 "(model NaN); they are left out of that RMSE"
+            )
+    for kind, what in (
+        ("failed_folds", "no start converged (its points have no prediction)"),
+        ("unconverged_folds", "the refit stalled in a flat valley (its best point predicts)"),
+    ):
+        if cv.get(kind):
+            folds = ", ".join(str(f["fold"]) for f in cv[kind])
+            warnings.append(
+                f"cross-validation: in {len(cv[kind])} of {cv['folds']} folds ({folds}) {what}: "
+                f"{cv[kind][0]['message']}"
             )
     if cv["n_nonfinite_predictions"]:
         warnings.append(

@@ -277,17 +277,22 @@ def multistart_check(cc: ClosedCircuitResult, X: ClosedCircuitData) -> dict:
     }
 
 
+def parameters_on_bound(theta, held=()) -> list[str]:
+    """The nonlinear parameters of ``theta`` on a bound of NONLINEAR_BOUNDS (but ``held``)."""
+    span = NONLINEAR_BOUNDS[1] - NONLINEAR_BOUNDS[0]
+    return [
+        name
+        for name, value, low, high in zip(NONLINEAR_NAMES, theta, *NONLINEAR_BOUNDS)
+        if min(value - low, high - value) < 1e-6 * span[NONLINEAR_NAMES.index(name)]
+        and name not in held
+    ]
+
+
 def closed_circuit_warnings(cc: ClosedCircuitResult, held=(), multistart=None) -> list[str]:
     """Warnings on the best solution: parameters on a bound (but the ``held`` ones),
     too few starts reaching it where that matters (``multistart``: :func:`multistart_check`)."""
     warnings = []
-    span = NONLINEAR_BOUNDS[1] - NONLINEAR_BOUNDS[0]
-    on_bound = [
-        name
-        for name, value, low, high in zip(NONLINEAR_NAMES, cc.theta, *NONLINEAR_BOUNDS)
-        if min(value - low, high - value) < 1e-6 * span[NONLINEAR_NAMES.index(name)]
-        and name not in held
-    ]
+    on_bound = parameters_on_bound(cc.theta, held)
     if on_bound:
         warnings.append(
             f"closed circuit: the best solution sits on the bound of {', '.join(on_bound)} "
@@ -311,6 +316,34 @@ def closed_circuit_warnings(cc: ClosedCircuitResult, held=(), multistart=None) -
             f"solution{meaning}; consider more starts (config fit.n_starts)"
         )
     return warnings
+
+
+def not_converged_sentence(flat: dict) -> str:
+    """What a closed circuit returned unconverged (``ClosedCircuitResult.flat``) means."""
+    pair = flat.get("strongest_correlation")
+    corr = f", correlation {pair['correlation']:.3f} of {pair['a']} and {pair['b']}" if pair else ""
+    ranges = ", ".join(
+        f"{n} {lo:.3g} to {hi:.3g}"
+        for n, (lo, hi) in flat["stalled_theta_range"].items()
+        if hi - lo > 1e-3 * max(abs(lo), abs(hi), 1.0)
+    )
+    bound = f"; on a bound: {', '.join(flat['on_bound'])}" if flat.get("on_bound") else ""
+    return (
+        f"no start converged within fit.max_nfev = {flat['max_nfev']} evaluations: the cost is "
+        f"flat along {' and '.join(flat['parameters']) or 'the nonlinear parameters'} "
+        f"(smallest/largest singular value {flat['singular_value_ratio']:.2g}{corr}{bound}); "
+        + (
+            f"{flat['n_stalled_starts']} stalled starts end within "
+            f"{100 * flat['stalled_cost_spread_rel']:.2g} % of the best cost"
+            + (f" at {ranges}" if ranges else "")
+            + ", and "
+            if flat["n_stalled_starts"] > 1
+            else ""
+        )
+        + f"a full Gauss-Newton step would lower the best cost by "
+        f"{100 * flat['gauss_newton_gain']:.2g} %: the best point found is used, but the data "
+        "do not identify these parameters"
+    )
 
 
 def multistart_note(multistart: dict) -> str:
@@ -422,7 +455,12 @@ def fit_staged(
     warnings += closed_circuit_warnings(cc, hold.nonlinear if hold else (), multistart)
     cc_stage = closed_circuit_stage(cc, r_cc, cc_se, hold)
     cc_stage.info |= cc_rank
+    if not cc.converged:
+        sentence = not_converged_sentence(cc.flat)
+        warnings.append(f"closed circuit: {sentence}")
+        cc_stage.info |= {"converged": False, "flat": cc.flat, "fallback": sentence}
     cc_stage.info["multistart"] = multistart | {"note": multistart_note(multistart)}
+    cc_stage.info["on_bound"] = parameters_on_bound(cc.theta, hold.nonlinear if hold else ())
     stages = {"resistance": res, "open_circuit": oc, "closed_circuit": cc_stage}
     info["fit_time_s"] = time.perf_counter() - t0
     info["constant_factors"] = fixed

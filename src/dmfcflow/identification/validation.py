@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from dmfcflow.identification.result import IdentificationError
+from dmfcflow.identification.result import ConvergenceError, IdentificationError
 from dmfcflow.identification.stages import fit_staged
 from dmfcflow.model.parameters import ModelParameters
 from dmfcflow.model.quantities import OPERATING_POINT
@@ -110,14 +110,16 @@ def cross_validate(
     """
     groups = operating_point_folds(points, folds, seed)
     pred = np.full(len(points), np.nan)
-    fold_rmse = []
+    fold_rmse, failed, unconverged = [], [], []
+    no_fit = np.zeros(len(points), bool)
     extra = [warm_start] if warm_start is not None else None
-    for _, _, test, fit in fold_fits(
+    for i, _, test, fit in fold_fits(
         points,
         groups,
         hfr,
         published,
         seed=seed,
+        catch=(ConvergenceError,),
         V_th_V=V_th_V,
         n_starts=n_starts,
         max_nfev=max_nfev,
@@ -127,6 +129,14 @@ def cross_validate(
         n_screen=n_screen,
         fixed_factors=fixed_factors,
     ):
+        if isinstance(fit, ConvergenceError):  # its points stay NaN, counted and said
+            failed.append({"fold": i, "message": str(fit)})
+            no_fit |= test
+            fold_rmse.append(float("nan"))
+            continue
+        if not fit.closed.converged:
+            message = fit.stages["closed_circuit"].info["fallback"]
+            unconverged.append({"fold": i, "message": message})
         pred[test] = predict(points[test], fit.params)
         fold_rmse.append(rmse(pred[test] - points.loc[test, voltage_column].to_numpy(float)))
     resid = pred - points[voltage_column].to_numpy(float)
@@ -136,8 +146,12 @@ def cross_validate(
         "fold_runs": [sorted(str(r) for r in g) for g in groups],
         "fold_rmse_V": fold_rmse,
         "rmse_V": rmse(resid),
-        "n_nonfinite_predictions": int(np.sum(~np.isfinite(pred))),
+        "n_nonfinite_predictions": int(np.sum(~np.isfinite(pred) & ~no_fit)),
         "n_starts_per_fold": n_starts + n_screened + 1 + (1 if warm_start is not None else 0),
+        # folds whose refit did not converge at all (no prediction) or stalled (its best
+        # point predicts): docs/uncertainty.md, "Small data"
+        "failed_folds": failed,
+        "unconverged_folds": unconverged,
     }
 
 

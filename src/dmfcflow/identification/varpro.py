@@ -47,6 +47,13 @@ NONLINEAR_BOUNDS = (
 
 PENALTY_WEIGHT_V = 10.0
 LIMIT_MARGIN = 1e-3
+#: A start that ran out of evaluations (``fit.max_nfev``) is taken as stalled in a flat
+#: valley, not as failed, when a full Gauss-Newton step from its end point would lower its
+#: cost by less than this fraction (:func:`gauss_newton_gain`): the cost is then within
+#: about this fraction of a local minimum, but the parameters along the valley are not.
+STALL_TOLERANCE = 0.01
+#: Share of the bound span within which a nonlinear parameter counts as on its bound.
+ON_BOUND = 1e-6
 
 
 @dataclass
@@ -250,6 +257,61 @@ class ClosedCircuitResult:
     starts: list[dict]
     best_start: int
     n_points: int
+    #: False: no start converged and the best stalled one is returned (``flat``: where)
+    converged: bool = True
+    flat: dict | None = None
+
+
+def free_columns(theta, bounds) -> np.ndarray:
+    """Mask of the nonlinear parameters not on a bound of ``bounds`` (pinned ones included)."""
+    lo, hi = bounds
+    span = hi - lo
+    theta = np.asarray(theta, float)
+    return (theta - lo > ON_BOUND * span) & (hi - theta > ON_BOUND * span)
+
+
+def gauss_newton_gain(problem: VarProProblem, theta, bounds) -> float:
+    """Fraction of the cost a full Gauss-Newton step of the free parameters (those not on
+    a bound) would remove at ``theta``: ``|J dx|^2 / |r|^2`` with ``J dx ~ -r``."""
+    r = problem.fun(theta)
+    J = problem.jacobian(theta)[:, free_columns(theta, bounds)]
+    rr = float(r @ r)
+    if not J.shape[1] or not np.isfinite(J).all() or rr == 0.0:
+        return 0.0
+    step, *_ = np.linalg.lstsq(J, -r, rcond=None)
+    return float(np.sum((J @ step) ** 2) / rr)
+
+
+def flat_direction(problem: VarProProblem, theta, bounds) -> dict:
+    """The direction the data pin down least at ``theta``: the right singular vector of
+    the smallest singular value of the projected Jacobian of the free nonlinear
+    parameters (unit-norm columns), the parameters that make it up (|component| >= 0.3),
+    the singular-value ratio and the strongest correlation of the free parameters."""
+    free = free_columns(theta, bounds)
+    names = [n for n, f in zip(NONLINEAR_NAMES, free) if f]
+    J = problem.jacobian(theta)[: len(problem.X.y), free]
+    norms = np.linalg.norm(J, axis=0)
+    norms[norms == 0] = 1.0
+    if not names or not np.isfinite(J).all():
+        return {"parameters": [], "singular_value_ratio": None, "strongest_correlation": None}
+    _, sv, vt = np.linalg.svd(J / norms, full_matrices=False)
+    weak = vt[-1] * np.sign(vt[-1][np.argmax(np.abs(vt[-1]))])
+    cov = np.linalg.pinv((J / norms).T @ (J / norms))
+    sd = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
+    corr = cov / np.outer(sd, sd)
+    pair = None
+    if len(names) > 1:
+        iu = np.triu_indices(len(names), 1)
+        k = int(np.argmax(np.abs(corr[iu])))
+        a, b = iu[0][k], iu[1][k]
+        pair = {"a": names[a], "b": names[b], "correlation": float(corr[a, b])}
+    return {
+        "parameters": [n for n, v in zip(names, weak) if abs(v) >= 0.3],
+        "direction": {n: float(v) for n, v in zip(names, weak)},
+        "singular_value_ratio": float(sv[-1] / sv[0]) if sv[0] > 0 else None,
+        "strongest_correlation": pair,
+        "on_bound": [n for n, f in zip(NONLINEAR_NAMES, free) if not f],
+    }
 
 
 def fit_closed_circuit_arrays(
@@ -263,7 +325,11 @@ def fit_closed_circuit_arrays(
     """Variable-projection least squares from every start; the best valid one wins.
 
     ``bounds`` (default NONLINEAR_BOUNDS) may pin a parameter to a tiny interval (held
-    fixed where the data do not vary its factor)."""
+    fixed where the data do not vary its factor). When no start converges within
+    ``max_nfev`` but one stalled in a flat valley (:data:`STALL_TOLERANCE`), the best
+    stalled start is returned with ``converged=False`` and its :func:`flat_direction`;
+    otherwise ConvergenceError.
+    """
     lo, hi = NONLINEAR_BOUNDS if bounds is None else bounds
     x_scale = np.array([1.0, 1000.0, 0.05, 0.05, 1.0])
     records, best, best_cost = [], None, np.inf
@@ -295,16 +361,34 @@ def fit_closed_circuit_arrays(
             "success": bool(sol.success),
             "theta": [float(v) for v in sol.x],
         }
+        if valid and sol.status == 0:  # out of evaluations: stalled, or just short?
+            rec["gauss_newton_gain"] = gauss_newton_gain(problem, sol.x, (lo, hi))
         records.append(rec)
         if sol.success and valid and sol.cost < best_cost:
             best, best_cost = (i, sol.x), sol.cost
+    converged, flat = True, None
     if best is None:
-        reasons = "; ".join(f"start {r['start']}: {r['message']}" for r in records[:5])
-        raise ConvergenceError(
-            f"{stage_label}: nonlinear least squares did not converge from any of "
-            f"{len(starts)} starts (max_nfev={max_nfev}; config fit.max_nfev, fit.n_starts); "
-            f"{reasons}"
-        )
+        stalled = [r for r in records if r.get("gauss_newton_gain", 1.0) < STALL_TOLERANCE]
+        if not stalled:
+            reasons = "; ".join(f"start {r['start']}: {r['message']}" for r in records[:5])
+            raise ConvergenceError(
+                f"{stage_label}: nonlinear least squares did not converge from any of "
+                f"{len(starts)} starts (max_nfev={max_nfev}; config fit.max_nfev, "
+                f"fit.n_starts); {reasons}"
+            )
+        rec = min(stalled, key=lambda r: r["cost"])
+        best, best_cost, converged = (rec["start"], np.asarray(rec["theta"])), rec["cost"], False
+        flat = flat_direction(VarProProblem(d, X), best[1], (lo, hi))
+        flat |= {
+            "n_stalled_starts": len(stalled),
+            "gauss_newton_gain": rec["gauss_newton_gain"],
+            "max_nfev": int(max_nfev),
+            "stalled_cost_spread_rel": float(max(r["cost"] for r in stalled) / best_cost - 1),
+            "stalled_theta_range": {
+                n: [min(r["theta"][k] for r in stalled), max(r["theta"][k] for r in stalled)]
+                for k, n in enumerate(NONLINEAR_NAMES)
+            },
+        }
     i, theta = best
     B, _ = design_matrix(theta, d, X)
     beta = solve_linear(B, X.y)
@@ -321,6 +405,8 @@ def fit_closed_circuit_arrays(
         starts=records,
         best_start=i,
         n_points=len(X.y),
+        converged=converged,
+        flat=flat,
     )
 
 
