@@ -206,6 +206,8 @@ def test_the_polarization_only_set_fits_and_states_what_it_does_not_pin_down():
     cv = summary["cross_validation"]
     assert cv["failed_folds"] == [] and len(cv["unconverged_folds"]) == 1
     message = cv["unconverged_folds"][0]["message"]
+    rmse = {k: summary["rmse_V"][k] for k in ("training", "cross_validation")}
+    print(message, rmse, verdict["identification"], doc["calibration"], sep="\n")  # -s
     assert "flat along mu and nu" in message and "do not identify these parameters" in message
     assert any(w.startswith("cross-validation: in 1 of 4 folds") for w in summary["warnings"])
     assert np.isfinite(cv["rmse_V"])
@@ -265,3 +267,54 @@ def test_the_card_on_a_model_that_is_not_identified_says_so():
     # and an identified model is its own plant as before
     assert _card_of("measured_like_4", "bench")["recommended"]["label"] == "adaptive_GA"
     assert _card_of("polarization_only_12", "model-based")["verdict"]["cause"] is None
+
+
+def test_a_fit_that_stalls_is_not_identified_and_falls_back_to_the_margin():
+    # 9 of the 12 points (the CV fold that stalls), 2 starts: the full fit itself stalls
+    comp = bench_runs(POLARIZATION_ONLY, 0.005, 0.002, seed=1, ocv=False)
+    comp = comp[~comp["run_id"].isin(["L04", "L07", "L09"])]
+    result = identify(
+        comp,
+        None,
+        PUBLISHED,
+        train_purposes=["design"],
+        validation_purposes=["validation"],
+        V_th_V=1.21,
+        n_starts=1,
+        seed=2,
+        max_nfev=400,
+        n_screened=0,
+        n_screen=0,
+        cv_folds=0,
+        cv_n_starts=0,
+        bounds=BOUNDS,
+        box_j_A_cm2=[0.06],
+        box_grid_points=3,
+    )
+    assert not result.fit.closed.converged
+    flat = result.fit.closed.flat
+    print(flat)  # pytest -s shows where the cost is flat
+    assert flat["parameters"] == ["mu", "nu"] and flat["gauss_newton_gain"] < 0.01
+    stalled = result.summary["fallbacks"]["closed_circuit"]
+    assert stalled.startswith("no start converged within fit.max_nfev = 400 evaluations")
+    assert f"closed circuit: {stalled}" in result.summary["warnings"]
+    ensemble, _, table, verdict = refit_stage(
+        result.residuals,
+        None,
+        PUBLISHED,
+        result.params,
+        result.summary,
+        robustness=ROBUSTNESS,
+        coefficients="fitted",
+        V_th_V=1.21,
+        max_nfev=400,
+        bounds=BOUNDS,
+    )
+    assert not verdict["identification_ok"] and verdict["refits"] is None
+    assert verdict["reason"].startswith(
+        "the data do not identify the model: the closed-circuit fit: no start converged"
+    )
+    doc = scenario_band("paper_baseline", REQ, ROBUSTNESS, verdict, None, result.params)
+    assert doc["mode_used"] == "margin" and doc["fallback_reason"] == verdict["reason"]
+    facts = band_summary(verdict, {"paper_baseline": doc}, None, 0.05)
+    assert facts["fallback_reason"].startswith("the data do not identify the model")

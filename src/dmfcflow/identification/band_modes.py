@@ -167,7 +167,10 @@ def refit_stage(
             "robustness.mode: margin for a stated margin)"
         )
     crossfit, table = None, pd.DataFrame(columns=list(CALIBRATION_COLUMNS))
-    if skipped is None:
+    # a fit that stalled unconverged is not identified (refit_verdict says why): no band
+    # can be calibrated on it, so its refits are not run
+    stalled = (fit_summary.get("fallbacks") or {}).get("closed_circuit")
+    if skipped is None and not stalled:
         train = residuals[residuals["role"] == "train"].reset_index(drop=True)
         others = residuals[residuals["role"] != "train"].reset_index(drop=True)
         try:
