@@ -81,26 +81,26 @@ def bench_runs(points, j_step, noise_V, seed, ocv):
     return pd.DataFrame(rows)
 
 
-def through_the_band(comp, cv_folds):
-    """fit (as rule fit_model, small budgets), refits and the scenario band."""
-    result = identify(
-        comp,
-        None,
-        PUBLISHED,
-        train_purposes=["design"],
-        validation_purposes=["validation"],
-        V_th_V=1.21,
-        n_starts=4,
-        seed=1,
-        max_nfev=400,
-        n_screened=2,
-        n_screen=100,
-        cv_folds=cv_folds,
-        cv_n_starts=1,
-        bounds=BOUNDS,
-        box_j_A_cm2=[0.06],
-        box_grid_points=3,
-    )
+#: the fit's settings (as rule fit_model, small budgets)
+FIT = dict(
+    train_purposes=["design"],
+    validation_purposes=["validation"],
+    V_th_V=1.21,
+    n_starts=4,
+    seed=1,
+    max_nfev=400,
+    n_screened=2,
+    n_screen=100,
+    cv_n_starts=1,
+    bounds=BOUNDS,
+    box_j_A_cm2=[0.06],
+    box_grid_points=3,
+)
+
+
+def fit_and_refit(comp, **fit):
+    """The fit (FIT with ``fit`` overrides) and the band's refits of ``comp``."""
+    result = identify(comp, None, PUBLISHED, **(FIT | fit))
     ensemble, intervals, table, verdict = refit_stage(
         result.residuals,
         None,
@@ -113,6 +113,12 @@ def through_the_band(comp, cv_folds):
         max_nfev=400,
         bounds=BOUNDS,
     )
+    return result, ensemble, table, verdict
+
+
+def through_the_band(comp, cv_folds):
+    """fit, refits and the scenario band."""
+    result, ensemble, table, verdict = fit_and_refit(comp, cv_folds=cv_folds)
     doc = scenario_band(
         "paper_baseline", REQ, ROBUSTNESS, verdict, table if len(table) else None, result.params
     )
@@ -273,24 +279,8 @@ def test_a_fit_that_stalls_is_not_identified_and_falls_back_to_the_margin():
     # 9 of the 12 points (the CV fold that stalls), 2 starts: the full fit itself stalls
     comp = bench_runs(POLARIZATION_ONLY, 0.005, 0.002, seed=1, ocv=False)
     comp = comp[~comp["run_id"].isin(["L04", "L07", "L09"])]
-    result = identify(
-        comp,
-        None,
-        PUBLISHED,
-        train_purposes=["design"],
-        validation_purposes=["validation"],
-        V_th_V=1.21,
-        n_starts=1,
-        seed=2,
-        max_nfev=400,
-        n_screened=0,
-        n_screen=0,
-        cv_folds=0,
-        cv_n_starts=0,
-        bounds=BOUNDS,
-        box_j_A_cm2=[0.06],
-        box_grid_points=3,
-    )
+    fit = dict(n_starts=1, seed=2, n_screened=0, n_screen=0, cv_folds=0, cv_n_starts=0)
+    result, ensemble, table, verdict = fit_and_refit(comp, **fit)
     assert not result.fit.closed.converged
     flat = result.fit.closed.flat
     print(flat)  # pytest -s shows where the cost is flat
@@ -298,18 +288,6 @@ def test_a_fit_that_stalls_is_not_identified_and_falls_back_to_the_margin():
     stalled = result.summary["fallbacks"]["closed_circuit"]
     assert stalled.startswith("no start converged within fit.max_nfev = 400 evaluations")
     assert f"closed circuit: {stalled}" in result.summary["warnings"]
-    ensemble, _, table, verdict = refit_stage(
-        result.residuals,
-        None,
-        PUBLISHED,
-        result.params,
-        result.summary,
-        robustness=ROBUSTNESS,
-        coefficients="fitted",
-        V_th_V=1.21,
-        max_nfev=400,
-        bounds=BOUNDS,
-    )
     assert not verdict["identification_ok"] and verdict["refits"] is None
     assert verdict["reason"].startswith(
         "the data do not identify the model: the closed-circuit fit: no start converged"
