@@ -198,6 +198,9 @@ def test_robust_solve_on_the_resulting_band_names_it(case):
     assert out.robust_details["identification_ok"] == verdict["identification_ok"]
     if doc["mode_used"] == "margin":
         assert out.robust_details["margin_V"] == pytest.approx(doc["margin_V"])
+    # a strategy held on a model the data do not identify says so in its message
+    unidentified = verdict["identification_ok"] is False
+    assert out.message.startswith("the data do not identify the model") == unidentified
 
 
 def test_the_polarization_only_set_fits_and_states_what_it_does_not_pin_down():

@@ -291,6 +291,11 @@ def finish(
         fields["message"] = (
             f"{strategy.message}; nominal model only: {unc.describe()} reaches {env.max_abs:.2f} %"
         )
+    elif unc.facts.get("identification_ok") is False:
+        # held on the fallback, on a model the data do not pin down: say so where it is read
+        fields["message"] = (
+            f"the data do not identify the model: held on {unc.describe()} only; {strategy.message}"
+        )
     return dataclasses.replace(strategy, robust_details=extra, **fields)
 
 
