@@ -763,6 +763,14 @@ def test_a_scenario_s_band_facts_from_its_own_files_are_band_json_s(tmp_path):
 # --- the margin's price in adjustments ---------------------------------------------------
 
 
+def _toy_box():
+    from dmfcflow.strategy.requirements import DecisionBounds
+
+    return DecisionBounds.from_mapping(
+        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
+    )
+
+
 def _brute_cover(voltage_fn, j, lo_V, hi_V, n=13) -> int | None:
     """Sections of the greedy cover on a full n-per-axis grid of the decision box (each
     section as long as any grid point keeps V in [lo_V, hi_V]); None where it fails."""
@@ -785,11 +793,8 @@ def test_the_margin_cost_is_the_fewest_sections_that_keep_the_margin(low_mV, hig
     fine grid of the toy's box: never more sections (the engine polishes off its grid),
     at most one fewer; each returned section's point keeps the margin over its span."""
     from dmfcflow.decision.margin_cost import margin_cost
-    from dmfcflow.strategy.requirements import DecisionBounds
 
-    box = DecisionBounds.from_mapping(
-        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
-    )
+    box = _toy_box()
     j = np.linspace(0.02, 0.06, 41)
     cost = margin_cost(toy_voltage, box, 0.30, 15.0, j, low_mV, high_mV, 7)
     lo, hi = 0.30 * 0.85 + 1e-3 * low_mV, 0.30 * 1.15 - 1e-3 * high_mV
@@ -813,11 +818,8 @@ def test_the_margin_cost_is_the_fewest_sections_that_keep_the_margin(low_mV, hig
 
 def test_a_margin_wider_than_the_band_or_beyond_reach_costs_no_finite_number():
     from dmfcflow.decision.margin_cost import margin_cost
-    from dmfcflow.strategy.requirements import DecisionBounds
 
-    box = DecisionBounds.from_mapping(
-        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
-    )
+    box = _toy_box()
     j = np.linspace(0.02, 0.06, 41)
     wide = margin_cost(toy_voltage, box, 0.30, 15.0, j, 50.0, 45.0, 5)
     assert wide["adjustments"] is None and "wider than the band" in wide["sentence"]
@@ -831,11 +833,8 @@ def test_a_margin_wider_than_the_band_or_beyond_reach_costs_no_finite_number():
 
 def test_a_margin_verdict_names_what_the_margin_costs():
     from dmfcflow.decision.margin_cost import margin_cost
-    from dmfcflow.strategy.requirements import DecisionBounds
 
-    box = DecisionBounds.from_mapping(
-        {k: list(b) for k, b in zip(OPERATING_POINT, BOUNDS.tolist(), strict=True)}
-    )
+    box = _toy_box()
     table = _table(
         REGULAR, _row("adaptive_nominal_GA", headroom_low_mV=12.0, headroom_high_mV=25.0)
     )
