@@ -40,6 +40,7 @@ import json
 import os
 import shutil
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -392,7 +393,15 @@ def main() -> None:
     parser.add_argument("--config", default="config/config.yaml")
     parser.add_argument("--dense-rows", type=int, help="densify to about this many rows first")
     parser.add_argument("--repeats", type=int, default=1, help="runs; the median is reported")
+    parser.add_argument(
+        "--write-docs",
+        action="store_true",
+        help="write the fit's and the band's cost to docs/performance.md (block bench-fit)",
+    )
     args = parser.parse_args()
+    from docs_record import conditions, write_block
+
+    before = conditions()
     with open(args.config) as fh:
         config = yaml.safe_load(fh)
     raw_dir = args.raw or config["raw_dir"]
@@ -406,6 +415,32 @@ def main() -> None:
             "cpu_s": median_of([r["cpu_s"] for r in runs]),
         }
     print(json.dumps(report, indent=2))
+    if args.write_docs and not args.dense_rows:
+        command = "python benchmarks/bench_fit.py " + " ".join(sys.argv[1:])
+        write_block("bench-fit", cost_table(report, config), command, before, conditions())
+
+
+def cost_table(report: dict, config: dict) -> str:
+    """The fit's and the band's cost as a Markdown table, with the band's share per
+    scenario (the refits are shared by every scenario)."""
+    wall, cpu = report["wall_s"], report["cpu_s"]
+    n = len(config["scenarios"])
+    rows = [
+        ("staged fit (rule fit_model)", "staged_fit"),
+        ("leave-runs-out cross-validation (fit_model)", "cross_validation"),
+        ("band refits, all scenarios (rule fit_uncertainty)", "band_refits"),
+        (f"scenario bands, {n} scenarios (rule fit_band)", "band_scenarios"),
+        (f"coverage on the bench, {n} scenarios (rule fit_band_coverage)", "band_coverage"),
+    ]
+    lines = ["| step | wall s | CPU s |", "|---|---|---|"]
+    lines += [f"| {label} | {wall[k]:.2f} | {cpu[k]:.2f} |" for label, k in rows if k in wall]
+    band = [k for k in ("band_refits", "band_scenarios", "band_coverage") if k in wall]
+    per = sum(wall[k] for k in band) / n
+    lines.append(f"| the band per scenario (refits shared by {n}) | {per:.2f} | |")
+    return "\n".join(lines) + (
+        "\n\nIn-process work only, as the rules run it: each rule's job also pays its "
+        "interpreter and import start-up (`benchmarks/job_profile.py` for the whole jobs)."
+    )
 
 
 if __name__ == "__main__":
