@@ -16,6 +16,7 @@ import shutil
 import subprocess
 import sys
 import time
+from collections import defaultdict
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -362,3 +363,39 @@ def copy_run(src: Path, dest: Path) -> Path:
         src, dest, ignore=shutil.ignore_patterns("locks", "incomplete", "shadow", "__pycache__")
     )
     return dest
+
+
+# --- The Snakemake tiers on two workers (pytest-xdist ``--dist loadgroup``) -------------
+
+# The session's runs: tests that read one run on the worker that built it.
+SESSION_RUNS = {"run": "full", "quick": "quick"}
+
+
+def _session_run(item) -> str | None:
+    """The group of the session run a test reads (``run`` first), or None."""
+    return next((g for name, g in SESSION_RUNS.items() if name in item.fixturenames), None)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Give every test an ``xdist_group``, so that ``pytest -n 2 --dist loadgroup`` (the
+    workflow tier in .ci/run) computes each session and module fixture once: "full" for
+    tests of the full-size run (``run``), "quick" for those of the quick run (``quick``);
+    any other test goes with its module (its module fixtures), or, where every test of
+    the module that reads a session run reads the same one, with that run (so that a
+    module's fixture, e.g. the browser, starts once). A test marked ``xdist_group``
+    already keeps its group (independent module fixtures of one file run side by side).
+    Without ``--dist loadgroup`` the marks change nothing."""
+    if not config.pluginmanager.hasplugin("xdist"):
+        return
+    module = {item: item.nodeid.split("::")[0] for item in items}
+    runs = defaultdict(set)
+    for item in items:
+        runs[module[item]].add(_session_run(item))
+    for item in items:
+        if item.get_closest_marker("xdist_group"):
+            continue
+        group = _session_run(item)
+        if group is None:
+            found = runs[module[item]] - {None}
+            group = found.pop() if len(found) == 1 else module[item]
+        item.add_marker(pytest.mark.xdist_group(group))

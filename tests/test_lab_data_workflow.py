@@ -28,6 +28,8 @@ from conftest import FIXTURES, ROOT, copy_repo
 from conftest import snakemake as _snakemake
 
 pytestmark = pytest.mark.workflow
+# Each test reads its own module fixture (one lab set's run): one xdist group per test, so
+# that `pytest -m workflow -n 2 --dist loadgroup` runs them on both workers (conftest).
 
 BUDGET = FIXTURES / "lab_budget.yaml"
 SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
@@ -124,6 +126,7 @@ def weak(tmp_path_factory):
     return lab_run(tmp_path_factory, "lab_weak_cell", extra)
 
 
+@pytest.mark.xdist_group("lab_twelve_runs")
 def test_twelve_run_campaign(twelve):
     """Issue 26's first data set: stops 2 (reference time), 4 (ANOVA) and 5 (efficiency
     scenario) would each have stopped it at 965649c."""
@@ -146,6 +149,7 @@ def test_twelve_run_campaign(twelve):
     assert "scenario efficient skipped" in (results / "reports/campaign.html").read_text()
 
 
+@pytest.mark.xdist_group("lab_four_runs")
 def test_four_runs_of_measured_like_curves(four):
     """Issue 26's second data set: stops 1 (t_h 0) and 6 (CV folds)."""
     _, results, summary = four
@@ -159,6 +163,7 @@ def test_four_runs_of_measured_like_curves(four):
     assert set(summary["decision_bounds"]["held_constant"]) == {"C_M_mol_L", "F_M_ccm", "F_A_sccm"}
 
 
+@pytest.mark.xdist_group("lab_no_timestamps")
 def test_curves_only_without_timestamps(no_timestamps):
     _, results, summary = no_timestamps
     assert_ran_to_reports(results, summary)
@@ -169,6 +174,7 @@ def test_curves_only_without_timestamps(no_timestamps):
     assert "lifetime" in summary["skipped"]
 
 
+@pytest.mark.xdist_group("lab_other_levels")
 def test_other_design_levels(other_levels):
     """Levels 5 K apart (stop 3), CO2 and HFR: crossover, efficiency and the requirement
     map run too."""
@@ -193,6 +199,7 @@ def held(scenario: dict) -> bool:
     return any(c.get("adaptive", {}).get("reference_status") == "ok" for c in certified)
 
 
+@pytest.mark.xdist_group("lab_weak_cell")
 def test_a_cell_that_cannot_reach_the_shipped_set_point(weak):
     """The template is a set point the cell reaches; the shipped one, chosen as a second
     scenario, is reported infeasible in words, not as a traceback."""
@@ -276,6 +283,7 @@ def _cases(repo):
     yield "valid", [twelve], None
 
 
+@pytest.mark.xdist_group("lab_validate")
 def test_validate_rejects_exactly_what_the_workflow_start_rejects(tmp_path):
     """The same inputs to `dmfcflow validate --configfile` and to the workflow's start
     (parse + the validation job, `snakemake <results>/validated/raw_data.json`): the same
