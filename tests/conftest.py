@@ -384,7 +384,10 @@ def pytest_collection_modifyitems(config, items):
     the module that reads a session run reads the same one, with that run (so that a
     module's fixture, e.g. the browser, starts once). A test marked ``xdist_group``
     already keeps its group (independent module fixtures of one file run side by side).
-    Without ``--dist loadgroup`` the marks change nothing."""
+    Without ``--dist loadgroup`` the marks change nothing; with it (and
+    ``--no-loadscope-reorder``), the two session runs' tests come first, the full-size
+    run's before the quick run's, so that the two longest groups start at once, one on
+    each worker, and the short groups fill in behind them."""
     if not config.pluginmanager.hasplugin("xdist"):
         return
     module = {item: item.nodeid.split("::")[0] for item in items}
@@ -399,3 +402,6 @@ def pytest_collection_modifyitems(config, items):
             found = runs[module[item]] - {None}
             group = found.pop() if len(found) == 1 else module[item]
         item.add_marker(pytest.mark.xdist_group(group))
+    if config.getoption("dist", None) == "loadgroup":
+        rank = {group: k for k, group in enumerate(SESSION_RUNS.values())}
+        items.sort(key=lambda item: rank.get(item.get_closest_marker("xdist_group").args[0], 2))

@@ -28,6 +28,9 @@ from dmfcflow.identification.pipeline import identify
 from dmfcflow.model.parameters import load_parameter_set
 from dmfcflow.strategy.robust import uncertainty_of
 
+# the shipped campaign fitted and refitted at the shipped budgets: a slow-tier check
+pytestmark = pytest.mark.slow
+
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 RAW = ROOT / "data" / "raw"
 # degradation.reference_time_h: null is the start of the campaign, as the workflow resolves it

@@ -56,6 +56,7 @@ def test_freed_bounds_are_checked_with_their_own_ranges():
     assert set(rows) == set(bounds)
 
 
+@pytest.mark.slow  # two bench re-calibrations
 def test_weight_front_trades_measured_voltages_against_regression_outputs():
     """Less weight on the four measured Table 2 voltages raises their worst miss and
     lets the regression outputs (section ends) come closer (short re-calibrations)."""

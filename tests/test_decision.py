@@ -307,6 +307,7 @@ def test_recommends_the_best_qualifying_strategy_with_its_margin_and_runner_up()
     assert "**feedback baseline** `feedback_PI`: qualifies; time in band 0.800" in text
 
 
+@pytest.mark.slow  # 200 random decision tables
 def test_no_recommended_strategy_is_outside_its_band_or_without_margin():
     """Every recommendation, over many random tables, holds its band on the plant over
     the whole range, keeps the required margin (> 0 mV) and the transient limit."""

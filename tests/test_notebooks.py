@@ -175,6 +175,7 @@ def test_contents_link_every_section(notebook):
     assert headings[0] == first, f"{notebook} opens with its {first.lower()}"
 
 
+@pytest.mark.slow  # two notebook kernels and nbconvert
 def test_render_report_runs_papermill_and_nbconvert_in_one_job(tmp_path):
     """dmfcflow.report.render: the parameters reach the notebook by name, the HTML hides
     the code (nbconvert --no-input), uses the self-contained template and is the same
