@@ -27,7 +27,9 @@ import pytest
 import yaml
 from conftest import SHARED_QUICK_RUN
 
-pytestmark = pytest.mark.cluster
+# On the quick run's worker when the tiers run together on two workers (.ci/run): the
+# SLURM run is compared with that run (DMFCFLOW_QUICK_RUN), built there by then.
+pytestmark = [pytest.mark.cluster, pytest.mark.xdist_group("quick")]
 
 ROOT = Path(__file__).resolve().parents[1]
 QUICK = ".test"  # the quick configuration's working directory (profiles/quick)
