@@ -402,6 +402,7 @@ def pytest_collection_modifyitems(config, items):
             found = runs[module[item]] - {None}
             group = found.pop() if len(found) == 1 else module[item]
         item.add_marker(pytest.mark.xdist_group(group))
-    if config.getoption("dist", None) == "loadgroup":
+    # (xdist's workers, which collect, see --dist as "no" and set "loadgroup" instead)
+    if config.getoption("dist", None) == "loadgroup" or config.getoption("loadgroup", False):
         rank = {group: k for k, group in enumerate(SESSION_RUNS.values())}
         items.sort(key=lambda item: rank.get(item.get_closest_marker("xdist_group").args[0], 2))
