@@ -1,5 +1,5 @@
 """Coverage of the shipped data's band against the noise-free bench (issue 23, "Done
-when"). Fast tier: the shipped campaign is compensated and fitted with the shipped
+when"). Slow tier (-m slow): the shipped campaign is compensated and fitted with the shipped
 config (as rules preprocess_degradation, fit_model and fit_uncertainty do), then each
 scenario's band is calibrated and its coverage measured on 1,000 seeded operating points
 x 9 current densities in the scenario's operating window (docs/uncertainty.md). The
