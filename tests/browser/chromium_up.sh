@@ -11,6 +11,9 @@
 set -euo pipefail
 
 PACKAGES=(chromium chromium-driver)
+# `--packages`: print the Debian packages this script installs and exit (.ci/run installs
+# them in the background while its first steps run)
+[[ ${1:-} == --packages ]] && { echo "${PACKAGES[*]}"; exit 0; }
 LOG=${TMPDIR:-/tmp}/dmfcflow-chromium-apt.log
 
 cannot() {

@@ -25,6 +25,9 @@ PORT_DB=$((PORT_CTLD + 3))
 HOST=$(hostname -s)
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 PACKAGES=(slurm-wlm munge slurmdbd mariadb-server)
+# `--packages`: print the Debian packages this script installs and exit (.ci/run installs
+# them in the background while its first steps run)
+[[ ${1:-} == --packages ]] && { echo "${PACKAGES[*]}"; exit 0; }
 BINARIES=(munged mungekey mariadbd mariadb-install-db mariadb mariadb-admin slurmdbd slurmctld
   slurmd sbatch srun sacct sacctmgr sinfo scontrol)
 
