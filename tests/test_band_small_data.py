@@ -1,4 +1,5 @@
-"""Small data sets through the band's stage (issue 23, guard rails). Fast tier.
+"""Small data sets through the band's stage (issue 23, guard rails). Slow tier (no
+Snakemake; `pytest -m slow`, run by .ci/run with the workflow tier).
 
 Two held-out cases, built here from the default virtual bench (bench_v3; small and local:
 the own-data work keeps its own lab-data tier):
@@ -40,6 +41,9 @@ from dmfcflow.strategy.problems import DecisionBounds, model_voltage_fn
 from dmfcflow.strategy.requirements import Scenario
 from dmfcflow.strategy.robust import finish, robust_voltage_fn, uncertainty_of
 from dmfcflow.strategy.solve import solve_strategy
+
+# Fits of whole small campaigns (about 12 s of fits in the module's cases): the slow tier.
+pytestmark = pytest.mark.slow
 
 # the band's settings as shipped (config robustness), with the unit tests' window
 ROBUSTNESS = ROB | {
