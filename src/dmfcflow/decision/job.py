@@ -20,8 +20,9 @@ from dmfcflow.decision.reach import read_reach
 from dmfcflow.decision.rule import Rule, margin_from
 from dmfcflow.paper import paper
 from dmfcflow.strategy.deployment_job import FEEDBACK_LABEL
-from dmfcflow.strategy.io import load_coefficients, scenario_and_bounds
+from dmfcflow.strategy.io import load_coefficients
 from dmfcflow.strategy.problems import Scenario, model_voltage_fn
+from dmfcflow.strategy.requirements import DecisionBounds
 from dmfcflow.strategy.types import Strategy
 from dmfcflow.workflow_support import write_csv, write_json
 
@@ -141,10 +142,9 @@ def write_decision(
             "margin cost: no model given, the margin's price in adjustments is not computed"
         )
     else:
-        _, box = scenario_and_bounds(name, scenario, model["bounds"])
         cost = margin_cost(
             model_voltage_fn(load_coefficients(model["coefficients"])),
-            box,
+            DecisionBounds.from_mapping(model["bounds"]),
             sc.V_set_V,
             sc.band_pct,
             sc.j_grid(int(model["j_grid_points"])),

@@ -28,6 +28,7 @@ import pandas as pd
 from dmfcflow.data.readers import read_csv
 from dmfcflow.errors import DmfcflowError
 from dmfcflow.strategy.engine.reach import false_runs
+from dmfcflow.strategy.requirements import MarginBandRequirement
 
 #: The columns of a reach table (dmfcflow.strategy.engine.REACH_COLUMNS) the decision
 #: reads (the others are carried for the reader).
@@ -86,15 +87,15 @@ def held(
     margin_high_V: float = 0.0,
 ) -> Held:
     """Where the band ``V_set (1 -+ band)`` narrowed by the margins can be held."""
-    lo = V_set_V * (1 - band_pct / 100) + margin_low_V
-    hi = V_set_V * (1 + band_pct / 100) - margin_high_V
+    j = reach["j_A_cm2"].to_numpy(float)
+    lo, hi = MarginBandRequirement(V_set_V, band_pct / 100, margin_low_V, margin_high_V).edges_V(j)
     V_max = reach["V_max_V"].to_numpy(float)
     V_min = reach["V_min_V"].to_numpy(float)
     defined = np.isfinite(V_max) & np.isfinite(V_min)
     too_low = ~defined | (V_max < lo)
     too_high = defined & (V_min > hi)
     ok = defined & ~too_low & ~too_high & (lo <= hi)
-    return Held(reach["j_A_cm2"].to_numpy(float), ok, too_low & ~too_high, too_high)
+    return Held(j, ok, too_low & ~too_high, too_high)
 
 
 def failing_intervals(h: Held) -> list[tuple[float, float]]:

@@ -44,6 +44,12 @@ MAX_BAD_FOLD_SHARE = 0.5
 MAX_OUT_OF_SAMPLE_RATIO = 5.0
 
 
+def stalled_fit(fit_summary: dict) -> str | None:
+    """The sentence of a closed-circuit fit that stalled unconverged in a flat valley
+    (fit_summary.json ``fallbacks.closed_circuit``, identification.varpro), or None."""
+    return (fit_summary.get("fallbacks") or {}).get("closed_circuit")
+
+
 def refit_verdict(
     mode_requested: str,
     fit_summary: dict,
@@ -67,7 +73,7 @@ def refit_verdict(
     if rank is not None and n_par is not None and rank < n_par:
         identification_ok = False
         not_ident.append(f"the closed-circuit stage has rank {rank} of {n_par} fitted parameters")
-    unconverged = (fit_summary.get("fallbacks") or {}).get("closed_circuit")
+    unconverged = stalled_fit(fit_summary)
     if unconverged:  # the fit itself stalled in a flat valley (identification.varpro)
         identification_ok = False
         not_ident.append(f"the closed-circuit fit: {unconverged}")
@@ -169,8 +175,7 @@ def refit_stage(
     crossfit, table = None, pd.DataFrame(columns=list(CALIBRATION_COLUMNS))
     # a fit that stalled unconverged is not identified (refit_verdict says why): no band
     # can be calibrated on it, so its refits are not run
-    stalled = (fit_summary.get("fallbacks") or {}).get("closed_circuit")
-    if skipped is None and not stalled:
+    if skipped is None and not stalled_fit(fit_summary):
         train = residuals[residuals["role"] == "train"].reset_index(drop=True)
         others = residuals[residuals["role"] != "train"].reset_index(drop=True)
         try:

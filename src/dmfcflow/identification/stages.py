@@ -58,6 +58,7 @@ from dmfcflow.identification.varpro import (
     ClosedCircuitResult,
     design_matrix,
     fit_closed_circuit_arrays,
+    free_columns,
     from_k,
     random_starts,
     screened_starts,
@@ -279,13 +280,8 @@ def multistart_check(cc: ClosedCircuitResult, X: ClosedCircuitData) -> dict:
 
 def parameters_on_bound(theta, held=()) -> list[str]:
     """The nonlinear parameters of ``theta`` on a bound of NONLINEAR_BOUNDS (but ``held``)."""
-    span = NONLINEAR_BOUNDS[1] - NONLINEAR_BOUNDS[0]
-    return [
-        name
-        for name, value, low, high in zip(NONLINEAR_NAMES, theta, *NONLINEAR_BOUNDS)
-        if min(value - low, high - value) < 1e-6 * span[NONLINEAR_NAMES.index(name)]
-        and name not in held
-    ]
+    free = free_columns(theta, NONLINEAR_BOUNDS)
+    return [n for n, f in zip(NONLINEAR_NAMES, free, strict=True) if not f and n not in held]
 
 
 def closed_circuit_warnings(cc: ClosedCircuitResult, held=(), multistart=None) -> list[str]:
@@ -452,7 +448,8 @@ def fit_staged(
             f"data do not vary {', '.join(hold.factors)})"
         )
     multistart = multistart_check(fitted, Xf)
-    warnings += closed_circuit_warnings(cc, hold.nonlinear if hold else (), multistart)
+    held = hold.nonlinear if hold else ()
+    warnings += closed_circuit_warnings(cc, held, multistart)
     cc_stage = closed_circuit_stage(cc, r_cc, cc_se, hold)
     cc_stage.info |= cc_rank
     if not cc.converged:
@@ -460,7 +457,7 @@ def fit_staged(
         warnings.append(f"closed circuit: {sentence}")
         cc_stage.info |= {"converged": False, "flat": cc.flat, "fallback": sentence}
     cc_stage.info["multistart"] = multistart | {"note": multistart_note(multistart)}
-    cc_stage.info["on_bound"] = parameters_on_bound(cc.theta, hold.nonlinear if hold else ())
+    cc_stage.info["on_bound"] = parameters_on_bound(cc.theta, held)
     stages = {"resistance": res, "open_circuit": oc, "closed_circuit": cc_stage}
     info["fit_time_s"] = time.perf_counter() - t0
     info["constant_factors"] = fixed

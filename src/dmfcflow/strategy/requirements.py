@@ -130,7 +130,8 @@ class MarginBandRequirement(BandRequirement):
     @property
     def empty(self) -> bool:
         """True where the margins leave nothing of the band."""
-        return 2 * self.V_set_V * self.band <= self.low_V + self.high_V
+        lo, hi = self.edges_V(0.0)
+        return bool(lo >= hi)
 
 
 #: Requirement types by name: ``{name: factory(scenario fields mapping) -> Requirement}``.
